@@ -1,0 +1,79 @@
+#ifndef OPENCV_LD_ESTIMATION_HPP
+#define OPENCV_LD_ESTIMATION_HPP
+
+#include <opencv2/core.hpp>
+#include <opencv2/ld/division_model.hpp>
+#include <opencv2/ld/hough.hpp>
+#include <opencv2/ld/params.hpp>
+#include <opencv2/ld/refinement.hpp>
+
+namespace cv {
+namespace ld {
+
+//! @addtogroup ld
+//! @{
+
+//! Wall time of each stage of an estimate, in milliseconds.
+struct CV_EXPORTS_W_SIMPLE StageTimings
+{
+    CV_WRAP StageTimings() : edges(0), hough(0), association(0), refine(0), undistort(0), total(0) {}
+    CV_PROP_RW double edges;       //!< stage 1
+    CV_PROP_RW double hough;       //!< stage 2, voting and line selection
+    CV_PROP_RW double association; //!< stage 2, points to lines
+    CV_PROP_RW double refine;      //!< stage 3
+    CV_PROP_RW double undistort;   //!< stage 4 (filled by callers that undistort, e.g. ld_correct)
+    CV_PROP_RW double total;       //!< the whole estimate (stages 1-3), image I/O excluded
+};
+
+/** @brief Everything an estimate found out, for reports, plots and debugging. */
+struct CV_EXPORTS_W_SIMPLE EstimationReport
+{
+    CV_WRAP EstimationReport();
+    CV_PROP_RW bool linesFound;     //!< false: no usable line, the estimate threw "no lines found"
+    CV_PROP_RW Size imageSize;
+    CV_PROP_RW double rMax;         //!< r_max of the image about the centre
+    CV_PROP_RW double p0;           //!< best p of the Hough grid
+    CV_PROP_RW double p;            //!< refined p
+    CV_PROP_RW double k1;           //!< refined k1
+    CV_PROP_RW double error0;       //!< E(p0), px^2 (Equation 11)
+    CV_PROP_RW double error;        //!< E(p), px^2
+    CV_PROP_RW int numEdgePoints;   //!< edge points from stage 1
+    CV_PROP_RW int numLines;        //!< lines kept after association (Nl)
+    CV_PROP_RW int numPoints;       //!< points on those lines
+    CV_PROP_RW std::vector<DetectedLine> lines; //!< the kept lines, corrected at p, with their points
+    CV_PROP_RW std::vector<double> pValues;     //!< the Hough p grid
+    CV_PROP_RW std::vector<double> houghScores; //!< Figure 1: summed votes of the N best lines per p
+    CV_PROP_RW RefinementResult newton;         //!< Newton's refinement (when it ran)
+    CV_PROP_RW RefinementResult ceres;          //!< Ceres's refinement (when it ran)
+    CV_PROP_RW std::vector<String> warnings;    //!< e.g. the two refinements disagree
+    CV_PROP_RW StageTimings timings;
+};
+
+/** @brief Estimates the division model of a photograph from its distorted straight lines: the
+whole method of the paper (stages 1-3 of Table 1).
+
+@param image 1, 3 or 4 channels (gray, BGR, BGRA) of CV_8U, CV_16U or CV_32F, at least 8x8.
+@param params estimation parameters (validated first: a bad one throws, naming it).
+@param report optional; filled with p0, p, E(p0), E(p), the lines, the score curve, timings.
+@return the model, centred on the image centre ((w-1)/2, (h-1)/2).
+
+@throws cv::Exception with code cv::Error::StsObjectNotFound and a message starting with
+"no lines found" when the image holds no usable straight line (uniform image, noise, ...): the
+caller cannot mistake an arbitrary model for a correction. The report, if given, is filled as far
+as the estimate went, with linesFound = false.
+@throws cv::Exception StsBadArg / StsOutOfRange / StsBadSize / StsUnsupportedFormat for bad
+input, with a message that names the problem.
+*/
+CV_EXPORTS DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& params = EstimationParams(),
+                                               EstimationReport* report = nullptr);
+
+//! @overload for the Python bindings: the report is returned.
+CV_EXPORTS_W DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& params,
+                                                 CV_OUT EstimationReport& report);
+
+//! @}
+
+} // namespace ld
+} // namespace cv
+
+#endif

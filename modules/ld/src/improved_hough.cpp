@@ -1,0 +1,121 @@
+// Stage 2a of the method (§3, Algorithm 1): the improved Hough transform over (d, alpha, p).
+#include "hough_accumulator.hpp"
+#include "improved_hough.hpp"
+
+namespace cv {
+namespace ld {
+
+namespace detail {
+
+std::vector<double> pGrid(const EstimationParams& params)
+{
+    // p_min + n delta_p for n = 0 .. (p_max - p_min) / delta_p (Equation 9); the epsilon keeps
+    // p_max itself when the division is not exact in binary.
+    const int count = (int)std::floor((params.pMax - params.pMin) / params.pStep + 1e-9) + 1;
+    std::vector<double> grid(count);
+    for (int n = 0; n < count; ++n)
+        grid[n] = params.pMin + n * params.pStep;
+    return grid;
+}
+
+HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSize_)
+    : imageSize(imageSize_)
+{
+    checkImageSize(imageSize, "imageSize");
+    pts = readPoints(points, "points");
+    angles = readScalars(orientations, "orientations");
+    if (pts.size() != angles.size())
+        CV_Error_(Error::StsUnmatchedSizes, ("points (%d) and orientations (%d) must have the same length",
+                                             (int)pts.size(), (int)angles.size()));
+    for (size_t i = 0; i < pts.size(); ++i)
+        if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y) || !std::isfinite(angles[i]))
+            CV_Error_(Error::StsBadArg, ("point %d or its orientation is not finite", (int)i));
+    center = imageCenter(imageSize);
+    rMax = maxRadius(imageSize, center);
+    centered = centerEdges(pts, angles, center);
+}
+
+double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines)
+{
+    const DivisionModel model = DivisionModel::fromPWithCenter(p, in.center, in.rMax);
+    CorrectedEdges corrected;
+    correctEdges(in.centered, model.k1, 0.0, corrected);
+    HoughAccumulator acc(params.angleStep, params.distanceStep, params.maxAngle);
+    std::vector<HoughPeak> peaks;
+    const double score = acc.vote(corrected, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks);
+    lines.clear();
+    for (const HoughPeak& pk : peaks)
+    {
+        HoughLine l;
+        l.angle = acc.angleOfRow(pk.row);
+        // The plane measures d from the distortion centre; report it in image coordinates.
+        l.distance = acc.distanceOfCell(pk.cell) - (std::cos(l.angle) * in.center.x + std::sin(l.angle) * in.center.y);
+        l.votes = pk.votes;
+        lines.push_back(l);
+    }
+    return score;
+}
+
+} // namespace detail
+
+double houghScoreAtP(InputArray points, InputArray orientations, Size imageSize, double p,
+                     const EstimationParams& params, std::vector<HoughLine>& lines)
+{
+    params.validate();
+    detail::HoughInput in(points, orientations, imageSize);
+    return detail::scoreAtP(in, p, params, lines);
+}
+
+namespace {
+
+/** Scores the given indices of the p grid in parallel, one p per task: each task owns its
+accumulator, so nothing is shared but the read-only input. */
+void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
+                  const EstimationParams& params, std::vector<double>& scores,
+                  std::vector<std::vector<HoughLine>>& lines)
+{
+    parallel_for_(Range(0, (int)indices.size()), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            const int i = indices[t];
+            scores[i] = detail::scoreAtP(in, grid[i], params, lines[i]);
+        }
+    }, (double)indices.size());
+}
+
+} // namespace
+
+HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size imageSize,
+                               const EstimationParams& params)
+{
+    params.validate();
+    detail::HoughInput in(points, orientations, imageSize);
+    HoughResult result;
+    result.pValues = detail::pGrid(params);
+    const int count = (int)result.pValues.size();
+    result.scores.assign(count, std::numeric_limits<double>::quiet_NaN());
+    std::vector<std::vector<HoughLine>> lines(count);
+
+    std::vector<int> all(count);
+    for (int i = 0; i < count; ++i)
+        all[i] = i;
+    if (!params.fastSearch)
+        scoreIndices(in, result.pValues, all, params, result.scores, lines);
+    else
+        detail::coarseToFineSearch(in, result.pValues, params, result.scores, lines,
+                                   [&](const std::vector<int>& idx) {
+                                       scoreIndices(in, result.pValues, idx, params, result.scores, lines);
+                                   });
+
+    // p0: the largest score; the first one on ties, as Algorithm 1's strict '>' does.
+    int best = -1;
+    for (int i = 0; i < count; ++i)
+        if (!std::isnan(result.scores[i]) && (best < 0 || result.scores[i] > result.scores[best]))
+            best = i;
+    result.p0 = result.pValues[best];
+    result.lines = lines[best];
+    return result;
+}
+
+} // namespace ld
+} // namespace cv

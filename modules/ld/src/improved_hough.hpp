@@ -1,0 +1,39 @@
+// Internal interface of stage 2a, shared with the coarse-to-fine search and the association.
+#ifndef OPENCV_LD_IMPROVED_HOUGH_HPP
+#define OPENCV_LD_IMPROVED_HOUGH_HPP
+
+#include "edge_correction.hpp"
+#include <functional>
+
+namespace cv {
+namespace ld {
+namespace detail {
+
+//! Validated Hough input: points, orientations and their centred form.
+struct HoughInput
+{
+    HoughInput(InputArray points, InputArray orientations, Size imageSize);
+    Size imageSize;
+    Point2d center;
+    double rMax;
+    std::vector<Point2f> pts;
+    std::vector<float> angles;
+    CenteredEdges centered;
+};
+
+std::vector<double> pGrid(const EstimationParams& params);
+
+//! One slice of Algorithm 1: the score of p and its N best lines (image coordinates).
+double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines);
+
+/** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
+wants scored (they land in scores / lines) and leaves the rest NaN. */
+void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, const EstimationParams& params,
+                        std::vector<double>& scores, std::vector<std::vector<HoughLine>>& lines,
+                        const std::function<void(const std::vector<int>&)>& scoreGridIndices);
+
+} // namespace detail
+} // namespace ld
+} // namespace cv
+
+#endif
