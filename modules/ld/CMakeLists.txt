@@ -3,7 +3,7 @@
 #  - standalone, from ld's top-level CMakeLists.txt against the system OpenCV.
 if(COMMAND ocv_define_module)
   set(the_description "Automatic lens distortion correction with one-parameter division models")
-  ocv_define_module(ld opencv_core opencv_imgproc WRAP python)
+  ocv_define_module(ld opencv_core opencv_imgproc opencv_calib3d WRAP python)
   return()
 endif()
 
@@ -24,7 +24,7 @@ set_target_properties(ld PROPERTIES OUTPUT_NAME opencv_ld VERSION ${PROJECT_VERS
 target_include_directories(ld
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(ld PUBLIC opencv_core opencv_imgproc PRIVATE Eigen3::Eigen)
+target_link_libraries(ld PUBLIC opencv_core opencv_imgproc opencv_calib3d PRIVATE Eigen3::Eigen)
 if(LD_HAVE_CERES)
   target_link_libraries(ld PRIVATE Ceres::ceres)
 endif()

@@ -88,7 +88,7 @@ enum : uchar { NOT_EDGE = 0, CANDIDATE = 1, EDGE = 2 };
 } // namespace
 
 void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orientations, double sigma,
-                         double lowPercentile, double highPercentile, OutputArray edgeMap)
+                         double lowPercentile, double highPercentile, OutputArray edgeMap, bool subpixel)
 {
     if (!std::isfinite(sigma) || sigma <= 0.0 || sigma > 100.0)
         CV_Error_(Error::StsOutOfRange, ("sigma must be in (0, 100], got %g", sigma));
@@ -125,6 +125,7 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     // one pixel on a two-pixel plateau.
     const int w = gray.cols, h = gray.rows;
     Mat state(h, w, CV_8U, Scalar(NOT_EDGE));
+    Mat offset(h, w, CV_32F, Scalar(0));
     parallel_for_(Range(1, h - 1), [&](const Range& rows) {
         for (int y = rows.start; y < rows.end; ++y)
         {
@@ -132,6 +133,7 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
             const float* dx = gx.ptr<float>(y);
             const float* dy = gy.ptr<float>(y);
             uchar* s = state.ptr<uchar>(y);
+            float* o = offset.ptr<float>(y);
             for (int x = 1; x < w - 1; ++x)
             {
                 const float m = n[x];
@@ -141,7 +143,13 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
                 const float ahead = sampleBilinear(norm, x + ux, y + uy);
                 const float behind = sampleBilinear(norm, x - ux, y - uy);
                 if (m > ahead && m >= behind)
+                {
                     s[x] = m > high ? EDGE : CANDIDATE;
+                    // Vertex of the parabola through (behind, m, ahead): where the gradient
+                    // norm peaks between the pixels, along the gradient.
+                    const float curvature = behind - 2.f * m + ahead;
+                    o[x] = curvature < 0.f ? std::min(0.5f, std::max(-0.5f, 0.5f * (behind - ahead) / curvature)) : 0.f;
+                }
             }
         }
     });
@@ -181,10 +189,13 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
         const uchar* s = state.ptr<uchar>(y);
         const float* dx = gx.ptr<float>(y);
         const float* dy = gy.ptr<float>(y);
+        const float* n = norm.ptr<float>(y);
+        const float* o = offset.ptr<float>(y);
         for (int x = 1; x < w - 1; ++x)
             if (s[x] == EDGE)
             {
-                pts.emplace_back((float)x, (float)y);
+                const float shift = subpixel ? o[x] / n[x] : 0.f;
+                pts.emplace_back(x + shift * dx[x], y + shift * dy[x]);
                 angles.push_back(std::atan2(dy[x], dx[x]));
             }
     }

@@ -16,6 +16,35 @@ EstimationReport::EstimationReport()
 
 namespace {
 
+//! Rounds of re-association and refinement after the first refinement (see stage 3 below).
+const int kMaxAssociationRounds = 8;
+//! They stop when p moves less than this between two rounds.
+const double kAssociationTolerance = 1e-6;
+//! A line whose residual is this many times the median one is inconsistent (see below).
+const double kOutlierFactor = 4.0;
+
+/** Drops the lines whose points are far less straight than the others' at @p model: two distinct
+edges that happen to lie within max_d of one Hough line, or a curved edge, would otherwise pull p
+with their large residuals (least squares has no defence against them). A line goes when its mean
+squared residual exceeds kOutlierFactor times the median over all lines and 0.25 px^2 (below that
+every line is straight to a fraction of a pixel). */
+void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel& model)
+{
+    if (lines.size() < 3)
+        return;
+    std::vector<double> residual(lines.size());
+    for (size_t j = 0; j < lines.size(); ++j)
+        residual[j] = straightnessError({ lines[j] }, model);
+    std::vector<double> sorted = residual;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double limit = std::max(kOutlierFactor * sorted[sorted.size() / 2], 0.25);
+    std::vector<DetectedLine> kept;
+    for (size_t j = 0; j < lines.size(); ++j)
+        if (residual[j] <= limit)
+            kept.push_back(std::move(lines[j]));
+    lines = std::move(kept);
+}
+
 [[noreturn]] void noLinesFound(EstimationReport& report, const char* why)
 {
     report.linesFound = false;
@@ -39,7 +68,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     std::vector<Point2f> points;
     std::vector<float> orientations;
     double t = detail::nowMs();
-    detectOrientedEdges(image, points, orientations, params.cannySigma, params.cannyLow, params.cannyHigh);
+    detectOrientedEdges(image, points, orientations, params.cannySigma, params.cannyLow, params.cannyHigh, noArray(),
+                        params.subpixelEdges);
     const Size size = image.size();
     report.imageSize = size;
     const Point2d center = imageCenter(size);
@@ -64,11 +94,42 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     if (lines.empty())
         noLinesFound(report, "no line has enough edge points (min-length)");
 
-    // Stage 3
+    // Stage 3, alternated with stage 2b. Points associated at the grid value p0 are those that
+    // are straight *at p0*, which pulls the refined p back towards p0 (measured: up to 0.05 on
+    // synthetic images with p off the grid). So the lines are refitted at the refined model, the
+    // points re-associated and E minimised again, until p settles; the paper does one round.
     t = detail::nowMs();
-    report.newton = refineDivisionNewton(lines, hough.p0, center, report.rMax, params);
+    RefinementResult refined = refineDivisionNewton(lines, hough.p0, center, report.rMax, params);
+    int totalIterations = refined.iterations;
+    for (int round = 0; round < kMaxAssociationRounds; ++round)
+    {
+        std::vector<HoughLine> refitted;
+        refitted.reserve(lines.size());
+        for (const DetectedLine& l : lines)
+        {
+            HoughLine h = detail::fitCorrectedLine(l.points, refined.model);
+            h.votes = l.line.votes;
+            refitted.push_back(h);
+        }
+        std::vector<DetectedLine> again = associateEdgePoints(points, orientations, refined.model, refitted, params);
+        dropInconsistentLines(again, refined.model);
+        if (again.empty())
+            break;
+        RefinementResult next = refineDivisionNewton(again, refined.p, center, report.rMax, params);
+        totalIterations += next.iterations;
+        const double change = std::abs(next.p - refined.p);
+        lines = std::move(again);
+        refined = next;
+        if (change <= kAssociationTolerance)
+            break;
+    }
+    // E(p0) over the final lines, so that E(p0) and E(p) compare the same points (Table 4).
+    refined.error0 = straightnessError(lines, model0);
+    refined.iterations = totalIterations;
+    refined.timeMs = detail::nowMs() - t;
+    report.newton = refined;
     const RefinementResult& chosen = report.newton;
-    report.timings.refine = detail::nowMs() - t;
+    report.timings.refine = refined.timeMs;
 
     report.p = chosen.p;
     report.k1 = chosen.model.k1;

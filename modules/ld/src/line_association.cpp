@@ -30,7 +30,7 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         e[j] = lines[j].distance + nx[j] * model.center.x + ny[j] * model.center.y;
     }
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
-    std::vector<std::vector<Point2f>> members(nl);
+    std::vector<std::vector<int>> members(nl);
     for (size_t i = 0; i < pts.size(); ++i)
     {
         // The paper leaves open whether a point may join several lines; it joins the nearest
@@ -48,15 +48,25 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
             bestLine = (int)j;
         }
         if (bestLine >= 0)
-            members[bestLine].push_back(pts[i]);
+            members[bestLine].push_back((int)i);
     }
     for (size_t j = 0; j < nl; ++j)
     {
-        if ((int)members[j].size() < params.minLength)
-            continue;
+        // A straight edge has one polarity (dark to light on the same side). The two borders of
+        // a thin stripe have the same orientation modulo pi and can both lie within max_d of one
+        // line; they are told apart by the sign of the gradient along the line's normal, and the
+        // minority side is dropped (the paper works modulo pi and does not say).
+        int positive = 0;
+        for (int i : members[j])
+            positive += nx[j] * std::cos(angles[i]) + ny[j] * std::sin(angles[i]) > 0;
+        const bool keepPositive = 2 * positive >= (int)members[j].size();
         DetectedLine dl;
         dl.line = lines[j];
-        dl.points = std::move(members[j]);
+        for (int i : members[j])
+            if ((nx[j] * std::cos(angles[i]) + ny[j] * std::sin(angles[i]) > 0) == keepPositive)
+                dl.points.push_back(pts[i]);
+        if ((int)dl.points.size() < params.minLength)
+            continue;
         result.push_back(std::move(dl));
     }
     return result;

@@ -37,7 +37,7 @@ struct RadialTarget
 {
     double rMax = 0;        // centre to farthest image corner (px): the largest distorted radius
     double fitRadius = 0;   // largest corrected radius sampled (px)
-    double frameRadius = 0; // largest corrected radius the export must be one-to-one on (px)
+    double frameRadius = 0; // largest corrected radius the export must not fold on (px): the output frame
     // Samples [0, nExact) are of the exact map; any after them continue it past the fitted range.
     std::vector<double> rHat, r, weight;
     int nExact = 0;

@@ -5,7 +5,7 @@ namespace cv {
 namespace ld {
 
 EstimationParams::EstimationParams()
-    : cannySigma(2.0), cannyLow(0.7), cannyHigh(0.8),
+    : cannySigma(2.0), cannyLow(0.7), cannyHigh(0.8), subpixelEdges(true),
       maxDistance(3.0), maxAngle(2.0), maxLines(30), angleStep(0.1), distanceStep(1.0),
       pMin(0.0), pMax(3.0), pStep(0.1), minLength(5), minAngleSep(2.0), minDistanceSep(20.0),
       fastSearch(false),

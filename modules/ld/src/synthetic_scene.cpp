@@ -651,30 +651,84 @@ void paintBackground(Mat& canvas, Range rows, const CanvasFrame& frame, const Sc
     // within half a canvas pixel of the nearest edge. t is the coordinate in cell units.
     const double edgeSoftness = 2.0 * board.side * frame.scale;
     auto smoothSign = [edgeSoftness](double t) {
-        // floor() is a libm call on baseline x86-64; this runs for every canvas pixel.
-        double cell = static_cast<double>(static_cast<std::int64_t>(t));
-        if (cell > t)
-            cell -= 1.0;
+        // floor() is a libm call on baseline x86-64, and this runs for every canvas pixel; cell
+        // coordinates stay far inside int range (the canvas is under 30000 px, cells over 1 px).
+        int cell = static_cast<int>(t);
+        cell -= (t < cell) ? 1 : 0;
         const double fraction = t - cell;
-        const double sign = (static_cast<std::int64_t>(cell) & 1) ? -1.0 : 1.0;
+        const double sign = (cell & 1) ? -1.0 : 1.0;
         return sign * std::min(1.0, edgeSoftness * std::min(fraction, 1.0 - fraction));
     };
     // Cell coordinates are affine in the canvas column: start and step per row.
     const double stepA = board.cosAngle / (frame.scale * board.side);
     const double stepB = -board.sinAngle / (frame.scale * board.side);
     const double x0 = frame.origin.x - board.anchor.x;
+    // Only pixels within half a canvas pixel of an edge need the formula; elsewhere each run
+    // between edges is a plain fill, which keeps the board as cheap as the other scenes.
+    const double softHalfWidth = 0.5 / (board.side * frame.scale); // in cell units
+    const int lastColumn = canvas.cols - 1;
+    std::vector<std::pair<double, double>> soft; // column intervals where some edge is near
+    auto addSoftIntervals = [&](double start, double step) {
+        if (std::abs(step) < 1e-12)
+        {
+            const double fraction = start - std::floor(start);
+            if (std::min(fraction, 1.0 - fraction) < softHalfWidth + 1e-9)
+                soft.emplace_back(0.0, lastColumn);
+            return;
+        }
+        const double t0 = start, t1 = start + step * lastColumn;
+        const double lo = std::min(t0, t1) - softHalfWidth, hi = std::max(t0, t1) + softHalfWidth;
+        for (double k = std::ceil(lo); k <= hi; k += 1.0)
+        {
+            const double ua = (k - softHalfWidth - start) / step, ub = (k + softHalfWidth - start) / step;
+            // Half a pixel of slack each side absorbs rounding at the interval ends.
+            soft.emplace_back(std::min(ua, ub) - 0.5, std::max(ua, ub) + 0.5);
+        }
+    };
+    auto paintPixel = [&](uchar* pixel, double lightness) {
+        for (int c = 0; c < channels; ++c)
+            pixel[c] = saturate_cast<uchar>(dark[c] + lightness * (light[c] - dark[c]));
+    };
     for (int v = rows.start; v < rows.end; ++v)
     {
         uchar* row = canvas.ptr<uchar>(v);
         const double y = frame.origin.y + v / frame.scale - board.anchor.y;
         const double startA = (board.cosAngle * x0 + board.sinAngle * y) / board.side + board.phaseA;
         const double startB = (-board.sinAngle * x0 + board.cosAngle * y) / board.side + board.phaseB;
-        for (int u = 0; u < canvas.cols; ++u)
+        auto lightnessAt = [&](int u) {
+            return 0.5 + 0.5 * smoothSign(startA + stepA * u) * smoothSign(startB + stepB * u);
+        };
+        soft.clear();
+        addSoftIntervals(startA, stepA);
+        addSoftIntervals(startB, stepB);
+        std::sort(soft.begin(), soft.end());
+        int u = 0;
+        size_t next = 0;
+        while (u <= lastColumn)
         {
-            const double lightness = 0.5 + 0.5 * smoothSign(startA + stepA * u) * smoothSign(startB + stepB * u);
-            uchar* pixel = row + u * channels;
-            for (int c = 0; c < channels; ++c)
-                pixel[c] = saturate_cast<uchar>(dark[c] + lightness * (light[c] - dark[c]));
+            // Skip intervals already behind u, then fill up to the next one.
+            while (next < soft.size() && soft[next].second < u)
+                ++next;
+            const int runEnd = next < soft.size()
+                                   ? std::min(lastColumn + 1, static_cast<int>(std::ceil(soft[next].first)))
+                                   : lastColumn + 1;
+            if (runEnd > u)
+            {
+                const double lightness = lightnessAt(u);
+                for (int w = u; w < runEnd; ++w)
+                    paintPixel(row + w * channels, lightness);
+                u = runEnd;
+                continue;
+            }
+            // Inside one or more overlapping soft intervals: evaluate every pixel.
+            double softEnd = soft[next].second;
+            while (next + 1 < soft.size() && soft[next + 1].first <= softEnd + 1.0)
+                softEnd = std::max(softEnd, soft[++next].second);
+            const int last = std::min(lastColumn, static_cast<int>(std::floor(softEnd)));
+            for (; u <= last; ++u)
+                paintPixel(row + u * channels, lightnessAt(u));
+            ++next;
+            u = std::max(u, last + 1);
         }
     }
 }
@@ -806,12 +860,23 @@ void warpThroughLens(const Mat& canvas, const CanvasFrame& frame, const Division
                 float* mx = mapX.ptr<float>(j);
                 float* my = mapY.ptr<float>(j);
                 if (inlineModel)
+                {
+                    // Plain scalars so that the compiler vectorises the loop.
+                    const double k1 = rowUndistort.k1, k2 = rowUndistort.k2;
+                    const double dy = y - rowUndistort.cy, dy2 = dy * dy;
+                    const double ox = (rowUndistort.cx - frame.origin.x) * frame.scale;
+                    const double oy = (rowUndistort.cy - frame.origin.y) * frame.scale;
+                    const double sdy = dy * frame.scale;
+                    const double x0 = 0.5 / F - 0.5 - rowUndistort.cx, dxStep = 1.0 / F;
                     for (int i = 0; i < mapX.cols; ++i)
                     {
-                        const Point2d corrected = rowUndistort((i + 0.5) / F - 0.5, y);
-                        mx[i] = static_cast<float>((corrected.x - frame.origin.x) * frame.scale);
-                        my[i] = static_cast<float>((corrected.y - frame.origin.y) * frame.scale);
+                        const double dx = x0 + i * dxStep;
+                        const double r2 = dx * dx + dy2;
+                        const double g = 1.0 / (1.0 + k1 * r2 + k2 * r2 * r2);
+                        mx[i] = static_cast<float>(ox + dx * g * frame.scale);
+                        my[i] = static_cast<float>(oy + sdy * g);
                     }
+                }
                 else
                     for (int i = 0; i < mapX.cols; ++i)
                     {

@@ -16,18 +16,24 @@ norm is invariant under 45° rotations), thresholds taken as percentiles of the 
 the whole image, non-maximum suppression along the gradient, and hysteresis.
 
 @param image 1, 3 or 4 channels (gray, BGR, BGRA), CV_8U, CV_16U or CV_32F; at least 8x8.
-@param points output std::vector<Point2f> (or Nx1 CV_32FC2) of edge pixels, integer coordinates.
+@param points output std::vector<Point2f> (or Nx1 CV_32FC2) of edge points: the edge pixels, or
+       with @p subpixel the peak of the gradient norm along the gradient near each of them.
 @param orientations output std::vector<float> (Nx1 CV_32F): the gradient direction
        atan2(gy, gx) in radians, in (-pi, pi]; it is the normal of the edge.
 @param sigma Gaussian standard deviation in pixels (> 0, <= 100).
 @param lowPercentile, highPercentile hysteresis thresholds as fractions of pixels whose gradient
        norm falls below them, 0 <= low <= high < 1.
 @param edgeMap optional CV_8U image, 255 on edge pixels.
+@param subpixel true: each point moves, along its gradient, to the vertex of the parabola through
+       the gradient norms at -1, 0, +1 pixel (at most half a pixel). The paper keeps pixel
+       positions; sub-pixel positions cut the straightness error of a clean edge several times
+       and make p far more precise on short or few lines. false gives the paper's pixel centres.
 Pixels of zero gradient never become edges, so a uniform image has none.
 */
 CV_EXPORTS_W void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orientations,
                                       double sigma = 2.0, double lowPercentile = 0.7,
-                                      double highPercentile = 0.8, OutputArray edgeMap = noArray());
+                                      double highPercentile = 0.8, OutputArray edgeMap = noArray(),
+                                      bool subpixel = true);
 
 //! @}
 

@@ -40,8 +40,9 @@ pixel model.distortPoint(\f$\hat{x}\f$)):
 
 @note cv::undistortPoints without a TermCriteria stops after 5 fixed-point iterations. Each
 iteration shrinks the error only by the factor \f$-d\ln g / d\ln\hat{r}\f$ of the radial factor
-g (about 2/3 at the corners for p = 1), so for strong barrel distortion 5 iterations leave errors
-of many pixels whatever the coefficients are; pass undistortPointsIterations as shown above.
+g (about 2/3 at the corners for p = 1), so 5 iterations are enough only for mild distortion
+(p up to about 0.1) and leave errors of many pixels for strong distortion, whatever the
+coefficients are; pass undistortPointsIterations as shown above.
 */
 struct CV_EXPORTS_W_SIMPLE OpenCVCameraExport
 {
@@ -57,9 +58,10 @@ struct CV_EXPORTS_W_SIMPLE OpenCVCameraExport
     CV_PROP_RW Mat distCoeffs;
     //! Size of the distorted image (and of the corrected one in the default framing).
     CV_PROP_RW Size imageSize;
-    /** Largest corrected radius (px from the centre) the coefficients were fitted on: the
-    corrected position of the farthest image corner, or the farthest output corner when that is
-    larger. Beyond it the OpenCV model is an extrapolation. */
+    /** Largest corrected radius (px from the centre) the coefficients were fitted on: that of
+    the farthest image corner plus 2% (less for a pincushion model close to its fold). Beyond it
+    the OpenCV model is an extrapolation, checked only not to send output pixels back into the
+    image. */
     CV_PROP_RW double fitRadius;
     /** Largest distance (px, in the distorted image) between the source position the OpenCV map
     gives and the exact one, model.distortPoint(\f$\hat{x}\f$), over every output pixel

@@ -36,6 +36,9 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     CV_PROP_RW double cannySigma;      //!< standard deviation of the Gaussian (2.0)
     CV_PROP_RW double cannyLow;        //!< low threshold, percentile of the gradient norm (0.7)
     CV_PROP_RW double cannyHigh;       //!< high threshold, percentile of the gradient norm (0.8)
+    /** Sub-pixel edge positions (true; see detectOrientedEdges). false keeps the pixel centres
+    of the paper's Canny. */
+    CV_PROP_RW bool   subpixelEdges;
 
     // Stage 2: improved Hough transform (Table 3)
     CV_PROP_RW double maxDistance;     //!< max_d, point-to-line distance for association (3.0)
