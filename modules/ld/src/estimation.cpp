@@ -22,12 +22,13 @@ const int kMaxAssociationRounds = 8;
 const double kAssociationTolerance = 1e-6;
 //! A line whose residual is this many times the median one is inconsistent (see below).
 const double kOutlierFactor = 4.0;
+//! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
+const double kStraightEnough = 0.02;
 
 /** Drops the lines whose points are far less straight than the others' at @p model: two distinct
 edges that happen to lie within max_d of one Hough line, or a curved edge, would otherwise pull p
 with their large residuals (least squares has no defence against them). A line goes when its mean
-squared residual exceeds kOutlierFactor times the median over all lines and 0.25 px^2 (below that
-every line is straight to a fraction of a pixel). */
+squared residual exceeds kOutlierFactor times the median over all lines and kStraightEnough. */
 void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel& model)
 {
     if (lines.size() < 3)
@@ -37,7 +38,7 @@ void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel
         residual[j] = straightnessError({ lines[j] }, model);
     std::vector<double> sorted = residual;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double limit = std::max(kOutlierFactor * sorted[sorted.size() / 2], 0.25);
+    const double limit = std::max(kOutlierFactor * sorted[sorted.size() / 2], kStraightEnough);
     std::vector<DetectedLine> kept;
     for (size_t j = 0; j < lines.size(); ++j)
         if (residual[j] <= limit)
@@ -51,15 +52,109 @@ void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel
     CV_Error_(Error::StsObjectNotFound, ("no lines found: %s", why));
 }
 
+//! The extended models' rounds stop when no unknown moves more than this, in the normalised units
+//! of refineDivisionModelCeres (k1 R^2, k2 R^4, centre / R: 1e-5 is 0.005 px of centre at R = 500).
+const double kExtendedTolerance = 1e-5;
+
+//! The lines of @p base refitted at @p model, their points re-associated with @p model, and the
+//! inconsistent lines dropped.
+std::vector<DetectedLine> reassociate(const std::vector<Point2f>& points, const std::vector<float>& orientations,
+                                      const std::vector<DetectedLine>& base, const DivisionModel& model,
+                                      const EstimationParams& params)
+{
+    std::vector<HoughLine> refitted;
+    refitted.reserve(base.size());
+    for (const DetectedLine& l : base)
+    {
+        HoughLine h = detail::fitCorrectedLine(l.points, model);
+        h.votes = l.line.votes;
+        refitted.push_back(h);
+    }
+    std::vector<DetectedLine> again = associateEdgePoints(points, orientations, model, refitted, params);
+    dropInconsistentLines(again, model);
+    return again;
+}
+
+//! Largest change of an unknown between two models, in normalised units (see kExtendedTolerance).
+double modelChange(const DivisionModel& a, const DivisionModel& b, double R)
+{
+    const double R2 = R * R;
+    return std::max({ std::abs(a.k1 - b.k1) * R2, std::abs(a.k2 - b.k2) * R2 * R2, cv::norm(a.center - b.center) / R });
+}
+
+/** Stage 3 for MODEL_K1_CENTER and MODEL_K1K2_CENTER, alternated with stage 2b like the
+one-parameter refinement, for a stronger reason: the points were associated about the image
+centre, and once the centre moves the lines near the border move by pixels, so points within
+max_d of the true lines were missed and others taken. Starts from @p start (the one-parameter fit
+about the image centre) with the lines of @p base (as associated at p0, before any was dropped, so
+that a line the one-parameter model could not straighten gets another chance); @p lines receives
+the final ones. */
+RefinementResult refineExtendedModel(const std::vector<Point2f>& points, const std::vector<float>& orientations,
+                                     const std::vector<DetectedLine>& base, const DivisionModel& start,
+                                     const DivisionModel& model0, Size size, const EstimationParams& params,
+                                     std::vector<DetectedLine>& lines, std::vector<String>& warnings)
+{
+    const double t0 = detail::nowMs();
+    const double R = maxRadius(size, imageCenter(size));
+    std::vector<DetectedLine> current = reassociate(points, orientations, base, start, params);
+    if (current.empty())
+        current = lines;
+    RefinementResult res = refineDivisionModelCeres(current, start, size, params.model, params);
+    int iterations = res.iterations;
+    bool settled = false;
+    for (int round = 0; round < kMaxAssociationRounds; ++round)
+    {
+        std::vector<DetectedLine> again = reassociate(points, orientations, current, res.model, params);
+        if (again.empty())
+            break;
+        RefinementResult next = refineDivisionModelCeres(again, res.model, size, params.model, params);
+        iterations += next.iterations;
+        const double change = modelChange(res.model, next.model, R);
+        current = std::move(again);
+        res = next;
+        if (change <= kExtendedTolerance)
+        {
+            settled = true;
+            break;
+        }
+    }
+    if (!settled)
+        warnings.push_back(format("the %s model and the association of points to lines did not settle in %d rounds; "
+                                  "the model is the last round's",
+                                  params.model == MODEL_K1_CENTER ? "k1-center" : "k1k2-center",
+                                  kMaxAssociationRounds + 1));
+    // E(p0) over the final lines, as for the one-parameter refinement.
+    res.error0 = straightnessError(current, model0);
+    res.iterations = iterations;
+    res.timeMs = detail::nowMs() - t0;
+    lines = std::move(current);
+    return res;
+}
+
+//! The cross-check of REFINE_BOTH: a warning when Newton and Ceres disagree on p.
+void crossCheck(const RefinementResult& newton, const RefinementResult& ceres, const EstimationParams& params,
+                std::vector<String>& warnings)
+{
+    const RefinementComparison c = compareRefinements(newton, ceres, params.crossCheckTolerance);
+    if (!c.agree)
+        warnings.push_back(format("Newton and Ceres disagree: p = %.9g (Newton) vs %.9g (Ceres), |difference| %.3g > "
+                                  "cross-check tolerance %.3g; E = %.9g vs %.9g px^2",
+                                  newton.p, ceres.p, std::abs(c.dp), params.crossCheckTolerance, newton.error,
+                                  ceres.error));
+}
+
 } // namespace
 
 DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& params, EstimationReport* reportOut)
 {
     const double tStart = detail::nowMs();
     params.validate();
-    if (params.model != MODEL_K1 || params.refineMethod != REFINE_NEWTON)
-        CV_Error(Error::StsNotImplemented, "only the one-parameter model with Newton refinement is available in "
-                                           "this build (model = MODEL_K1, refineMethod = REFINE_NEWTON)");
+    // Refused before any work, so that a build without Ceres fails fast and says what to do.
+    if (!haveCeresRefinement() && (params.model != MODEL_K1 || params.refineMethod != REFINE_NEWTON))
+        CV_Error(Error::StsNotImplemented,
+                 "the Ceres refinement (refine = ceres or both) and the models k1-center and k1k2-center need Ceres, "
+                 "and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON and libceres-dev installed, or use "
+                 "refine = newton with model = k1");
     EstimationReport localReport;
     EstimationReport& report = reportOut ? *reportOut : localReport;
     report = EstimationReport();
@@ -98,8 +193,22 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     // are straight *at p0*, which pulls the refined p back towards p0 (measured: up to 0.05 on
     // synthetic images with p off the grid). So the lines are refitted at the refined model, the
     // points re-associated and E minimised again, until p settles; the paper does one round.
+    //
+    // Which solver: the one-parameter model is refined by Ceres only for REFINE_CERES alone.
+    // REFINE_BOTH refines with Newton and has Ceres refine the same final lines from the same start
+    // (only the solver differs), which Newton's result is checked against. The extended models start
+    // from Newton's one-parameter fit about the image centre (kept in report.newton as the baseline)
+    // and are refined by Ceres (report.ceres, returned) whatever refineMethod says, since Newton
+    // refines p alone.
     t = detail::nowMs();
-    RefinementResult refined = refineDivisionNewton(lines, hough.p0, center, report.rMax, params);
+    const bool k1WithCeres = params.model == MODEL_K1 && params.refineMethod == REFINE_CERES;
+    auto refineK1 = [&](const std::vector<DetectedLine>& ls, double pStart) {
+        return k1WithCeres ? refineDivisionCeres(ls, pStart, center, report.rMax, params)
+                           : refineDivisionNewton(ls, pStart, center, report.rMax, params);
+    };
+    const std::vector<DetectedLine> associatedAtP0 = lines;
+    double lastStart = hough.p0; // start of the solve that gave `refined` on `lines`
+    RefinementResult refined = refineK1(lines, hough.p0);
     int totalIterations = refined.iterations;
     for (int round = 0; round < kMaxAssociationRounds; ++round)
     {
@@ -115,11 +224,13 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         dropInconsistentLines(again, refined.model);
         if (again.empty())
             break;
-        RefinementResult next = refineDivisionNewton(again, refined.p, center, report.rMax, params);
+        const double pStart = refined.p;
+        RefinementResult next = refineK1(again, pStart);
         totalIterations += next.iterations;
         const double change = std::abs(next.p - refined.p);
         lines = std::move(again);
         refined = next;
+        lastStart = pStart;
         if (change <= kAssociationTolerance)
             break;
     }
@@ -127,9 +238,29 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     refined.error0 = straightnessError(lines, model0);
     refined.iterations = totalIterations;
     refined.timeMs = detail::nowMs() - t;
-    report.newton = refined;
-    const RefinementResult& chosen = report.newton;
-    report.timings.refine = refined.timeMs;
+    (k1WithCeres ? report.ceres : report.newton) = refined;
+    RefinementResult chosen = refined;
+    if (params.model == MODEL_K1 && params.refineMethod == REFINE_BOTH)
+    {
+        report.ceres = refineDivisionCeres(lines, lastStart, center, report.rMax, params);
+        report.ceres.error0 = refined.error0;
+        crossCheck(report.newton, report.ceres, params, report.warnings);
+    }
+    else if (params.model != MODEL_K1)
+    {
+        report.ceres = refineExtendedModel(points, orientations, associatedAtP0, refined.model, model0, size, params,
+                                           lines, report.warnings);
+        chosen = report.ceres;
+        // p and k1 of the report refer to r_max about the refined centre (Equation 5).
+        report.rMax = maxRadius(size, chosen.model.center);
+    }
+    if (!report.newton.converged && params.refineMethod != REFINE_CERES)
+        report.warnings.push_back(format("the Newton refinement stopped at max-iterations (%d) before converging",
+                                         params.maxIterations));
+    if (!report.ceres.converged && (params.refineMethod != REFINE_NEWTON || params.model != MODEL_K1))
+        report.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
+                                         params.maxIterations));
+    report.timings.refine = detail::nowMs() - t;
 
     report.p = chosen.p;
     report.k1 = chosen.model.k1;

@@ -381,8 +381,11 @@ void addSegments(Scene& scene, const Layout& layout, Size size, const DivisionMo
     {
         const Point2d atDistorted(rng.uniform(-0.5, size.width - 0.5), rng.uniform(-0.5, size.height - 0.5));
         const double theta = rng.uniform(0.0, kPi);
-        const double halfLengthDistorted = U * rng.uniform(0.075, 0.225);
-        const double widthDistorted = rng.uniform(3.0, 6.0);
+        const double halfLengthDistorted = U * rng.uniform(0.12, 0.35);
+        // At least 10 px: the two borders of a thinner stripe blur into each other under the
+        // sigma = 2 smoothing of stage 1, which shifts them by an amount that varies with the
+        // local scale of the lens, i.e. bends them (measured: p off by 0.03 with 3-6 px stripes).
+        const double widthDistorted = rng.uniform(10.0, 18.0);
         const Tone tone = strokeTone(rng);
 
         // Sized by the local lens so that it looks about that long and wide in the image; the

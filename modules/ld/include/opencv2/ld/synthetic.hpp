@@ -18,7 +18,7 @@ enum SceneKind
     SCENE_FACADE       = 0,
     //! A checkerboard, slightly rotated (the angle and phase depend on the seed).
     SCENE_CHECKERBOARD = 1,
-    //! Random thick straight segments (3-6 px wide where they are drawn) on a plain background.
+    //! Random thick straight segments (10-18 px wide where they are drawn) on a plain background.
     SCENE_SEGMENTS     = 2
 };
 
@@ -71,7 +71,10 @@ distorted image, hence depend on the model too.
 
 The scene is rasterised with exact anti-aliasing on an 8-bit canvas of at most 64 MB; where the
 corrected extent is larger than that at one canvas pixel per corrected pixel (e.g. 1920x1080 in
-colour with p = 2.5), the canvas is coarser, which blurs edges slightly without moving them.
+colour with p = 2.5: 0.93 canvas pixel per corrected pixel; 8000x8000 gray with p = 2.5: 0.29), the
+canvas is coarser, which blurs edges by the inverse of that ratio without moving them. Where the
+lens compresses the scene more than 3 times (the far corners once p > 1), the 3x3 samples of a
+pixel place an edge to about 1/6 pixel across it.
 
 After the warp, Gaussian noise (params.noiseSigma) is added and saturated to [0, 255], then the
 image optionally goes through JPEG (params.jpegQuality). The output is deterministic for a
