@@ -1,0 +1,756 @@
+// ld_correct: corrects the radial lens distortion of photographs, from the photographs alone.
+//
+// The command-line contract (options, JSON keys, exit codes) is fixed by DESIGN.md; run
+// `ld_correct --help` for it. This file only parses, reads, writes and reports: the method is
+// cv::ld::estimateDivisionModel and cv::ld::undistortDivision.
+#include "cli_output.hpp"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ld.hpp>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <sys/stat.h>
+#include <vector>
+
+namespace {
+
+using namespace cv;
+using namespace ld_cli;
+
+// Exit codes (also in --help).
+enum ExitCode
+{
+    EXIT_OK = 0,
+    EXIT_INPUT = 1,     // an input could not be read or an output written
+    EXIT_USAGE = 2,     // bad command line or invalid parameter value
+    EXIT_NO_LINES = 3   // an image holds no usable straight line
+};
+
+const char* kVersion = "ld_correct 0.1.0 (ld, IPOL 2014 one-parameter division model)";
+
+struct Options
+{
+    std::vector<std::string> inputs;
+    std::string output, json, edges, lines, scorePlot;
+    std::string saveModel, applyModel, exportOpenCV;
+    double alpha = -1.0;
+    bool alphaGiven = false;
+    bool demo = false, quiet = false;
+    ld::EstimationParams params;
+};
+
+//! One numeric estimation parameter of the command line, bound to its field.
+struct NumericOption
+{
+    const char* name;
+    const char* help;
+    std::function<void(double)> set;
+    std::function<double(const ld::EstimationParams&)> get;
+    bool integer;
+};
+
+std::vector<NumericOption> numericOptions(Options& o)
+{
+    ld::EstimationParams& p = o.params;
+    // clang-format off
+    return {
+        { "canny-sigma",      "standard deviation of the Gaussian (px)",          [&](double v) { p.cannySigma = v; },      [](const ld::EstimationParams& q) { return q.cannySigma; }, false },
+        { "canny-low",        "low Canny threshold, percentile of |gradient|",    [&](double v) { p.cannyLow = v; },        [](const ld::EstimationParams& q) { return q.cannyLow; }, false },
+        { "canny-high",       "high Canny threshold, percentile of |gradient|",   [&](double v) { p.cannyHigh = v; },       [](const ld::EstimationParams& q) { return q.cannyHigh; }, false },
+        { "max-distance",     "max point-to-line distance max_d (px)",            [&](double v) { p.maxDistance = v; },     [](const ld::EstimationParams& q) { return q.maxDistance; }, false },
+        { "max-angle",        "max point/line orientation difference (deg)",      [&](double v) { p.maxAngle = v; },        [](const ld::EstimationParams& q) { return q.maxAngle; }, false },
+        { "max-lines",        "number N of most voted lines",                     [&](double v) { p.maxLines = (int)v; },   [](const ld::EstimationParams& q) { return (double)q.maxLines; }, true },
+        { "angle-step",       "Hough angle resolution (deg)",                     [&](double v) { p.angleStep = v; },       [](const ld::EstimationParams& q) { return q.angleStep; }, false },
+        { "distance-step",    "Hough distance resolution (px)",                   [&](double v) { p.distanceStep = v; },    [](const ld::EstimationParams& q) { return q.distanceStep; }, false },
+        { "p-min",            "smallest normalised distortion p (> -0.5)",        [&](double v) { p.pMin = v; },            [](const ld::EstimationParams& q) { return q.pMin; }, false },
+        { "p-max",            "largest normalised distortion p",                  [&](double v) { p.pMax = v; },            [](const ld::EstimationParams& q) { return q.pMax; }, false },
+        { "p-step",           "step of p in the Hough space",                     [&](double v) { p.pStep = v; },           [](const ld::EstimationParams& q) { return q.pStep; }, false },
+        { "min-length",       "fewest points a kept line may have",               [&](double v) { p.minLength = (int)v; },  [](const ld::EstimationParams& q) { return (double)q.minLength; }, true },
+        { "min-angle-sep",    "min_dif_o: orientation separation of lines (deg)", [&](double v) { p.minAngleSep = v; },     [](const ld::EstimationParams& q) { return q.minAngleSep; }, false },
+        { "min-distance-sep", "min_dif_d: distance separation of lines (px)",     [&](double v) { p.minDistanceSep = v; },  [](const ld::EstimationParams& q) { return q.minDistanceSep; }, false },
+        { "max-iterations",   "cap on refinement iterations",                     [&](double v) { p.maxIterations = (int)v; }, [](const ld::EstimationParams& q) { return (double)q.maxIterations; }, true },
+    };
+    // clang-format on
+}
+
+void printHelp(Options& o)
+{
+    std::printf(
+        "Usage: ld_correct INPUT [INPUT...] [-o OUTPUT] [--json PATH|-] [--edges PATH] [--lines PATH]\n"
+        "                  [--score-plot PATH] [estimation parameters]\n"
+        "       ld_correct --demo [-o OUTPUT] [...]\n\n"
+        "Estimates the radial lens distortion of each photograph from its distorted straight lines\n"
+        "(one-parameter division model, Aleman-Flores et al., IPOL 2014) and writes the corrected image.\n"
+        "With several inputs, OUTPUT and the --edges/--lines/--score-plot paths name folders.\n\n"
+        "Outputs:\n"
+        "  -o, --output PATH     corrected image (format from the extension)\n"
+        "  --json PATH|-         report as JSON (one object per input, an array for several; - = stdout)\n"
+        "  --edges PATH          the Canny edges of stage 1\n"
+        "  --lines PATH          the detected lines, each in its own colour, over the image\n"
+        "  --score-plot PATH     the Hough score for every p (the paper's Figure 1) as a PNG plot\n"
+        "  --alpha A             framing of the corrected image: -1 keeps the model's own coordinates\n"
+        "                        (default), 0 keeps only valid pixels, 1 keeps every input pixel\n"
+        "  --save-model FILE     write the estimated model (cv::FileStorage: .yml, .json, .xml)\n"
+        "  --apply-model FILE    correct every input with a saved model, no estimation\n"
+        "  --export-opencv FILE  write OpenCV camera matrix + rational and fisheye coefficients with their fit error\n"
+        "  --demo                render a distorted synthetic facade and correct it (no input needed)\n"
+        "  --quiet               no summary line on stderr\n\n"
+        "Estimation parameters (defaults are the paper's Tables 2 and 3):\n");
+    const ld::EstimationParams defaults;
+    for (const NumericOption& n : numericOptions(o))
+    {
+        char def[64];
+        std::snprintf(def, sizeof def, n.integer ? "%.0f" : "%g", n.get(defaults));
+        std::printf("  --%-17s %-52s (%s)\n", n.name, n.help, def);
+    }
+    std::printf(
+        "  --refine M          refinement: newton (Algorithm 2), ceres, or both (cross-check)   (newton)\n"
+        "  --model M           k1, k1-center or k1k2-center (models past k1 need Ceres)      (k1)\n"
+        "  --fast-search       coarse-to-fine search of p instead of the exhaustive one     (off)\n"
+        "  --pixel-edges       edge points at pixel centres (the paper) instead of sub-pixel (off)\n\n"
+        "Exit codes: 0 success; 1 an input could not be read or an output written; 2 bad command\n"
+        "line or parameter; 3 no lines found. With several inputs the others are still processed and\n"
+        "the largest code is returned.\n");
+}
+
+[[noreturn]] void usageError(const std::string& message)
+{
+    std::fprintf(stderr, "ld_correct: %s (see --help)\n", message.c_str());
+    std::exit(EXIT_USAGE);
+}
+
+double parseNumber(const std::string& name, const std::string& text, bool integer)
+{
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE)
+        usageError("--" + name + " expects a number, got '" + text + "'");
+    if (integer && (v != std::floor(v) || std::abs(v) > 1e9))
+        usageError("--" + name + " expects an integer, got '" + text + "'");
+    return v;
+}
+
+Options parseCommandLine(int argc, char** argv)
+{
+    Options o;
+    std::vector<NumericOption> numeric = numericOptions(o);
+    std::map<std::string, std::string*> paths = {
+        { "output", &o.output }, { "json", &o.json }, { "edges", &o.edges }, { "lines", &o.lines },
+        { "score-plot", &o.scorePlot }, { "save-model", &o.saveModel }, { "apply-model", &o.applyModel },
+        { "export-opencv", &o.exportOpenCV },
+    };
+    for (int i = 1; i < argc; ++i)
+    {
+        std::string arg = argv[i];
+        if (arg == "-h" || arg == "--help")
+        {
+            printHelp(o);
+            std::exit(EXIT_OK);
+        }
+        if (arg == "--version")
+        {
+            std::printf("%s\n", kVersion);
+            std::exit(EXIT_OK);
+        }
+        if (arg.size() < 2 || arg[0] != '-' || arg == "-")
+        {
+            o.inputs.push_back(arg);
+            continue;
+        }
+        if (arg == "-o")
+            arg = "--output";
+        std::string name = arg.substr(2), value;
+        bool hasValue = false;
+        const size_t eq = name.find('=');
+        if (eq != std::string::npos)
+        {
+            value = name.substr(eq + 1);
+            name = name.substr(0, eq);
+            hasValue = true;
+        }
+        auto takeValue = [&]() -> std::string {
+            if (hasValue)
+                return value;
+            if (i + 1 >= argc)
+                usageError("--" + name + " needs a value");
+            return argv[++i];
+        };
+        if (arg.compare(0, 2, "--") != 0)
+            usageError("unknown option '" + arg + "'");
+        if (name == "demo") { o.demo = true; continue; }
+        if (name == "quiet") { o.quiet = true; continue; }
+        if (name == "fast-search") { o.params.fastSearch = true; continue; }
+        if (name == "pixel-edges") { o.params.subpixelEdges = false; continue; }
+        if (name == "alpha")
+        {
+            o.alpha = parseNumber(name, takeValue(), false);
+            o.alphaGiven = true;
+            if (!(o.alpha <= 1.0) || !std::isfinite(o.alpha))
+                usageError("--alpha must be negative (model framing) or in [0, 1]");
+            continue;
+        }
+        if (name == "refine")
+        {
+            const std::string v = takeValue();
+            if (v == "newton") o.params.refineMethod = ld::REFINE_NEWTON;
+            else if (v == "ceres") o.params.refineMethod = ld::REFINE_CERES;
+            else if (v == "both") o.params.refineMethod = ld::REFINE_BOTH;
+            else usageError("--refine must be newton, ceres or both, got '" + v + "'");
+            continue;
+        }
+        if (name == "model")
+        {
+            const std::string v = takeValue();
+            if (v == "k1") o.params.model = ld::MODEL_K1;
+            else if (v == "k1-center") o.params.model = ld::MODEL_K1_CENTER;
+            else if (v == "k1k2-center") o.params.model = ld::MODEL_K1K2_CENTER;
+            else usageError("--model must be k1, k1-center or k1k2-center, got '" + v + "'");
+            continue;
+        }
+        auto path = paths.find(name);
+        if (path != paths.end())
+        {
+            *path->second = takeValue();
+            if (path->second->empty())
+                usageError("--" + name + " needs a non-empty path");
+            continue;
+        }
+        bool known = false;
+        for (const NumericOption& n : numeric)
+            if (name == n.name)
+            {
+                n.set(parseNumber(name, takeValue(), n.integer));
+                known = true;
+                break;
+            }
+        if (!known)
+            usageError("unknown option '" + arg + "'");
+    }
+    if (o.inputs.empty() && !o.demo)
+        usageError("no input image");
+    try
+    {
+        o.params.validate();
+    }
+    catch (const cv::Exception& e)
+    {
+        usageError(e.err);
+    }
+    if (!o.applyModel.empty() && (!o.saveModel.empty()))
+        usageError("--apply-model and --save-model cannot be combined");
+    return o;
+}
+
+bool isDirectory(const std::string& path)
+{
+    struct stat st;
+    return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+}
+
+bool fileExists(const std::string& path)
+{
+    struct stat st;
+    return stat(path.c_str(), &st) == 0;
+}
+
+std::string stemOf(const std::string& path)
+{
+    const size_t slash = path.find_last_of('/');
+    std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    const size_t dot = name.find_last_of('.');
+    return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+std::string extensionOf(const std::string& path)
+{
+    const size_t slash = path.find_last_of('/');
+    const size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash))
+        return ".png";
+    return path.substr(dot);
+}
+
+/** Where an output of kind @p suffix goes for input @p input: the path itself for one input, a
+file in the folder @p path for several (created if needed). */
+std::string outputPath(const std::string& path, const std::string& input, const std::string& suffix, bool many,
+                       const std::string& ext)
+{
+    if (path.empty())
+        return std::string();
+    if (!many)
+        return path;
+    if (!isDirectory(path) && mkdir(path.c_str(), 0777) != 0 && !isDirectory(path))
+        throw std::runtime_error("cannot create the output folder '" + path + "': " + std::strerror(errno));
+    return path + "/" + stemOf(input) + suffix + ext;
+}
+
+void writeImage(const std::string& path, const Mat& image)
+{
+    bool ok = false;
+    try
+    {
+        ok = imwrite(path, image);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error("cannot write '" + path + "': " + e.err);
+    }
+    if (!ok)
+        throw std::runtime_error("cannot write '" + path + "' (unknown extension, unwritable folder, or a format "
+                                 "that does not take this image's depth/channels)");
+}
+
+//! Failure of one input, with the exit code it maps to.
+struct InputFailure
+{
+    int code;
+    std::string status;
+    std::string message;
+};
+
+InputFailure failureOf(const cv::Exception& e)
+{
+    if (e.code == Error::StsObjectNotFound)
+        return { EXIT_NO_LINES, "no_lines", e.err };
+    if (e.code == Error::StsNotImplemented)
+        return { EXIT_USAGE, "not_implemented", e.err };
+    return { EXIT_INPUT, "invalid_image", e.err };
+}
+
+ld::DivisionModel readModel(const std::string& path)
+{
+    FileStorage fs;
+    try
+    {
+        fs.open(path, FileStorage::READ);
+    }
+    catch (const cv::Exception& e)
+    {
+        usageError("cannot read the model file '" + path + "': " + e.err);
+    }
+    if (!fs.isOpened())
+        usageError("cannot open the model file '" + path + "'");
+    ld::DivisionModel model;
+    try
+    {
+        FileNode node = fs["model"];
+        if (node.empty())
+            usageError("the model file '" + path + "' has no 'model' entry (write one with --save-model)");
+        node >> model;
+    }
+    catch (const cv::Exception& e)
+    {
+        usageError("the model file '" + path + "' is malformed: " + e.err);
+    }
+    return model;
+}
+
+void saveModel(const std::string& path, const ld::DivisionModel& model, Size size)
+{
+    FileStorage fs(path, FileStorage::WRITE);
+    if (!fs.isOpened())
+        throw std::runtime_error("cannot write the model file '" + path + "'");
+    fs << "model" << model;
+    fs << "image_width" << size.width << "image_height" << size.height;
+    fs << "p" << model.pForImage(size);
+}
+
+void exportOpenCV(const std::string& path, const ld::DivisionModel& model, Size size)
+{
+    FileStorage fs(path, FileStorage::WRITE);
+    if (!fs.isOpened())
+        throw std::runtime_error("cannot write '" + path + "'");
+    write(fs, "rational", ld::exportRationalModel(model, size));
+    write(fs, "fisheye", ld::exportFisheyeModel(model, size));
+}
+
+//! Everything one input produced, for the JSON report and the summary.
+struct InputResult
+{
+    std::string image;
+    bool ok = false;
+    InputFailure failure;
+    Size size;
+    int channels = 0;
+    ld::DivisionModel model;
+    ld::EstimationReport report;
+    bool estimated = false;
+    double readMs = 0, estimateMs = 0, undistortMs = 0, writeMs = 0, totalMs = 0;
+};
+
+double nowMs() { return (double)getTickCount() * 1000.0 / getTickFrequency(); }
+
+void processImage(const Options& o, const std::string& name, const Mat& image, bool many, InputResult& r,
+                  const ld::DivisionModel* fixedModel)
+{
+    r.size = image.size();
+    r.channels = image.channels();
+    double t = nowMs();
+    if (fixedModel)
+        r.model = *fixedModel;
+    else
+    {
+        r.estimated = true;
+        try
+        {
+            r.model = ld::estimateDivisionModel(image, o.params, &r.report);
+        }
+        catch (const cv::Exception& e)
+        {
+            r.estimateMs = nowMs() - t;
+            r.failure = failureOf(e);
+            // Without lines there is nothing to draw, but the edges show why none were found.
+            if (!o.edges.empty())
+            {
+                Mat edgeMap;
+                std::vector<Point2f> pts;
+                std::vector<float> ori;
+                try
+                {
+                    ld::detectOrientedEdges(image, pts, ori, o.params.cannySigma, o.params.cannyLow, o.params.cannyHigh,
+                                            edgeMap);
+                    writeImage(outputPath(o.edges, name, "_edges", many, ".png"), edgeMap);
+                }
+                catch (const std::exception&)
+                {
+                    // The input itself is bad (the estimate said why); no edge picture then.
+                }
+            }
+            return;
+        }
+        r.estimateMs = nowMs() - t;
+    }
+
+    const std::string out = outputPath(o.output, name, "", many, extensionOf(name));
+    if (!out.empty())
+    {
+        t = nowMs();
+        Mat corrected;
+        try
+        {
+            ld::undistortDivision(image, corrected, r.model, o.alpha);
+        }
+        catch (const cv::Exception& e)
+        {
+            r.failure = { EXIT_INPUT, "invalid_model", e.err };
+            return;
+        }
+        r.undistortMs = nowMs() - t;
+        r.report.timings.undistort = r.undistortMs;
+        t = nowMs();
+        writeImage(out, corrected);
+        r.writeMs += nowMs() - t;
+    }
+    if (r.estimated)
+    {
+        t = nowMs();
+        if (!o.edges.empty())
+        {
+            Mat edgeMap;
+            std::vector<Point2f> pts;
+            std::vector<float> ori;
+            ld::detectOrientedEdges(image, pts, ori, o.params.cannySigma, o.params.cannyLow, o.params.cannyHigh, edgeMap,
+                                    o.params.subpixelEdges);
+            writeImage(outputPath(o.edges, name, "_edges", many, ".png"), edgeMap);
+        }
+        if (!o.lines.empty())
+            writeImage(outputPath(o.lines, name, "_lines", many, ".png"), drawLines(image, r.report));
+        if (!o.scorePlot.empty())
+            writeImage(outputPath(o.scorePlot, name, "_score", many, ".png"), drawScorePlot(r.report));
+        r.writeMs += nowMs() - t;
+    }
+    r.ok = true;
+}
+
+void processInput(const Options& o, const std::string& path, bool many, InputResult& r,
+                  const ld::DivisionModel* fixedModel)
+{
+    const double t0 = nowMs();
+    r.image = path;
+    if (!fileExists(path))
+    {
+        r.failure = { EXIT_INPUT, "unreadable", "no such file" };
+        return;
+    }
+    Mat image;
+    try
+    {
+        image = imread(path, IMREAD_UNCHANGED);
+    }
+    catch (const cv::Exception& e)
+    {
+        r.failure = { EXIT_INPUT, "unreadable", "cannot decode the image: " + e.err };
+        return;
+    }
+    r.readMs = nowMs() - t0;
+    if (image.empty())
+    {
+        r.failure = { EXIT_INPUT, "unreadable", "not an image OpenCV can read (or an empty file)" };
+        return;
+    }
+    try
+    {
+        processImage(o, path, image, many, r, fixedModel);
+    }
+    catch (const std::exception& e)
+    {
+        r.ok = false;
+        r.failure = { EXIT_INPUT, "write_failed", e.what() };
+    }
+    r.totalMs = nowMs() - t0;
+}
+
+void writeResultJson(JsonWriter& j, const InputResult& r)
+{
+    j.beginObject();
+    j.key("image").value(r.image);
+    if (!r.ok)
+    {
+        j.key("error").value(r.failure.message);
+        j.key("status").value(r.failure.status);
+        if (r.size.area() > 0)
+        {
+            j.key("width").value(r.size.width);
+            j.key("height").value(r.size.height);
+        }
+        if (r.estimated && r.report.numEdgePoints > 0)
+            j.key("num_edge_points").value(r.report.numEdgePoints);
+        j.endObject();
+        return;
+    }
+    const ld::EstimationReport& rep = r.report;
+    j.key("width").value(r.size.width);
+    j.key("height").value(r.size.height);
+    j.key("channels").value(r.channels);
+    j.key("model").beginObject();
+    j.key("k1").value(r.model.k1);
+    j.key("k2").value(r.model.k2);
+    j.key("cx").value(r.model.center.x);
+    j.key("cy").value(r.model.center.y);
+    j.key("p").value(r.model.pForImage(r.size));
+    j.endObject();
+    if (r.estimated)
+    {
+        j.key("p0").value(rep.p0);
+        j.key("error0").value(rep.error0);
+        j.key("error").value(rep.error);
+        j.key("num_lines").value(rep.numLines);
+        j.key("num_points").value(rep.numPoints);
+        j.key("num_edge_points").value(rep.numEdgePoints);
+        j.key("refine").beginObject();
+        auto refinement = [&](const char* name, const ld::RefinementResult& res) {
+            j.key(name).beginObject();
+            j.key("p").value(res.p);
+            j.key("k1").value(res.model.k1);
+            j.key("error").value(res.error);
+            j.key("iterations").value(res.iterations);
+            j.key("time_ms").value(res.timeMs);
+            j.key("converged").value(res.converged);
+            j.endObject();
+        };
+        // A refinement that ran took time; the other one is left at its default.
+        const bool newtonRan = rep.newton.timeMs > 0, ceresRan = rep.ceres.timeMs > 0;
+        if (newtonRan)
+            refinement("newton", rep.newton);
+        if (ceresRan)
+            refinement("ceres", rep.ceres);
+        if (newtonRan && ceresRan)
+        {
+            j.key("difference").beginObject();
+            j.key("p").value(rep.ceres.p - rep.newton.p);
+            j.key("error").value(rep.ceres.error - rep.newton.error);
+            j.endObject();
+        }
+        j.endObject();
+        j.key("warnings").beginArray();
+        for (const String& w : rep.warnings)
+            j.value(std::string(w));
+        j.endArray();
+        j.key("hough_scores").beginArray();
+        for (size_t i = 0; i < rep.pValues.size(); ++i)
+        {
+            j.beginObject();
+            j.key("p").value(rep.pValues[i]);
+            j.key("score").value(rep.houghScores[i]);
+            j.endObject();
+        }
+        j.endArray();
+        j.key("lines").beginArray();
+        for (const ld::DetectedLine& l : rep.lines)
+        {
+            j.beginObject();
+            j.key("angle").value(l.line.angle);
+            j.key("distance").value(l.line.distance);
+            j.key("votes").value(l.line.votes);
+            j.key("num_points").value((int)l.points.size());
+            j.endObject();
+        }
+        j.endArray();
+    }
+    j.key("timings_ms").beginObject();
+    j.key("read").value(r.readMs);
+    j.key("edges").value(rep.timings.edges);
+    j.key("hough").value(rep.timings.hough);
+    j.key("association").value(rep.timings.association);
+    j.key("refine").value(rep.timings.refine);
+    j.key("estimate").value(r.estimateMs);
+    j.key("undistort").value(r.undistortMs);
+    j.key("write").value(r.writeMs);
+    j.key("total").value(r.totalMs);
+    j.endObject();
+    j.endObject();
+}
+
+void printSummary(const InputResult& r)
+{
+    if (!r.ok)
+    {
+        std::fprintf(stderr, "ld_correct: %s: %s\n", r.image.c_str(), r.failure.message.c_str());
+        return;
+    }
+    if (r.estimated)
+        std::fprintf(stderr, "%s: p = %.4f (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = %.4g), %.0f ms\n",
+                     r.image.c_str(), r.report.p, r.report.p0, r.model.k1, r.report.numLines, r.report.numPoints,
+                     r.report.error, r.report.error0, r.estimateMs);
+    else
+        std::fprintf(stderr, "%s: corrected with the saved model (p = %.4f)\n", r.image.c_str(), r.model.pForImage(r.size));
+    for (const String& w : r.report.warnings)
+        std::fprintf(stderr, "%s: warning: %s\n", r.image.c_str(), w.c_str());
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    Options o = parseCommandLine(argc, argv);
+    std::vector<InputResult> results;
+    ld::DivisionModel fixed;
+    const ld::DivisionModel* fixedModel = nullptr;
+    if (!o.applyModel.empty())
+    {
+        fixed = readModel(o.applyModel);
+        fixedModel = &fixed;
+    }
+
+    if (o.demo)
+    {
+        // A facade seen through a strong wide-angle lens, with p off the Hough grid.
+        ld::SyntheticSceneParams sp;
+        sp.kind = ld::SCENE_FACADE;
+        sp.size = Size(1280, 720);
+        sp.p = 1.25;
+        sp.noiseSigma = 2.0;
+        sp.color = true;
+        ld::DivisionModel truth;
+        const Mat distorted = ld::renderDistortedScene(sp, truth);
+        if (o.output.empty())
+            o.output = "demo_corrected.png";
+        if (!o.alphaGiven)
+            o.alpha = 0.0; // frame the valid pixels: the demo should show the whole straightened facade
+        const std::string distortedPath = "demo_distorted.png";
+        writeImage(distortedPath, distorted);
+        if (!o.quiet)
+            std::fprintf(stderr, "demo: rendered %s (1280x720 facade, true p = %.4f, k1 = %.6g)\n", distortedPath.c_str(),
+                         sp.p, truth.k1);
+        InputResult r;
+        r.image = distortedPath;
+        const double t0 = nowMs();
+        try
+        {
+            processImage(o, distortedPath, distorted, false, r, fixedModel);
+        }
+        catch (const std::exception& e)
+        {
+            r.failure = { EXIT_INPUT, "write_failed", e.what() };
+        }
+        r.totalMs = nowMs() - t0;
+        results.push_back(r);
+        if (r.ok && !o.quiet)
+            std::fprintf(stderr, "demo: wrote %s (estimated p = %.4f, error %.4f)\n", o.output.c_str(), r.report.p,
+                         r.report.p - sp.p);
+    }
+    else
+    {
+        const bool many = o.inputs.size() > 1;
+        results.resize(o.inputs.size());
+        for (size_t i = 0; i < o.inputs.size(); ++i)
+            processInput(o, o.inputs[i], many, results[i], fixedModel);
+    }
+
+    int exitCode = EXIT_OK;
+    for (const InputResult& r : results)
+    {
+        if (!r.ok)
+            exitCode = std::max(exitCode, r.failure.code);
+        if (!o.quiet || !r.ok)
+            printSummary(r);
+    }
+
+    if (!o.saveModel.empty() || !o.exportOpenCV.empty())
+    {
+        const InputResult* first = nullptr;
+        for (const InputResult& r : results)
+            if (r.ok && r.estimated)
+            {
+                first = &r;
+                break;
+            }
+        if (!first)
+        {
+            std::fprintf(stderr, "ld_correct: no model to save: no input was estimated successfully\n");
+            exitCode = std::max(exitCode, (int)EXIT_INPUT);
+        }
+        else
+        {
+            try
+            {
+                if (!o.saveModel.empty())
+                    saveModel(o.saveModel, first->model, first->size);
+                if (!o.exportOpenCV.empty())
+                    exportOpenCV(o.exportOpenCV, first->model, first->size);
+            }
+            catch (const std::exception& e)
+            {
+                std::fprintf(stderr, "ld_correct: %s\n", e.what());
+                exitCode = std::max(exitCode, (int)EXIT_INPUT);
+            }
+        }
+    }
+
+    if (!o.json.empty())
+    {
+        JsonWriter j;
+        const bool array = results.size() > 1;
+        if (array)
+            j.beginArray();
+        for (const InputResult& r : results)
+            writeResultJson(j, r);
+        if (array)
+            j.endArray();
+        const std::string text = j.str() + "\n";
+        if (o.json == "-")
+            std::fwrite(text.data(), 1, text.size(), stdout);
+        else
+        {
+            std::ofstream f(o.json);
+            f << text;
+            if (!f)
+            {
+                std::fprintf(stderr, "ld_correct: cannot write the JSON report '%s'\n", o.json.c_str());
+                exitCode = std::max(exitCode, (int)EXIT_INPUT);
+            }
+        }
+    }
+    return exitCode;
+}
