@@ -1,6 +1,7 @@
 // The whole estimate (stages 1-3 of Table 1): image -> division model, with its report.
 #include "precomp.hpp"
 #include "ld_config.hpp"
+#include "ceres_refinement_detail.hpp"
 
 namespace cv {
 namespace ld {
@@ -20,6 +21,9 @@ namespace {
 const int kMaxAssociationRounds = 8;
 //! They stop when p moves less than this between two rounds.
 const double kAssociationTolerance = 1e-6;
+//! A refined p this close to the fold -0.5, or this far above p_max, means the lines were not lines.
+const double kFoldMargin = 0.01;
+const double kBeyondRange = 1.0;
 //! A line whose residual is this many times the median one is inconsistent (see below).
 const double kOutlierFactor = 4.0;
 //! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
@@ -82,41 +86,71 @@ double modelChange(const DivisionModel& a, const DivisionModel& b, double R)
     return std::max({ std::abs(a.k1 - b.k1) * R2, std::abs(a.k2 - b.k2) * R2 * R2, cv::norm(a.center - b.center) / R });
 }
 
-/** Stage 3 for MODEL_K1_CENTER and MODEL_K1K2_CENTER, alternated with stage 2b like the
-one-parameter refinement, for a stronger reason: the points were associated about the image
-centre, and once the centre moves the lines near the border move by pixels, so points within
-max_d of the true lines were missed and others taken. Starts from @p start (the one-parameter fit
-about the image centre) with the lines of @p base (as associated at p0, before any was dropped, so
-that a line the one-parameter model could not straighten gets another chance); @p lines receives
-the final ones. */
+//! Scale of the robust pre-solve (px^2 per point): twice the median line's mean squared distance
+//! at @p model, so that the typical line counts in full, with a floor for near-perfect lines.
+double robustScale(const std::vector<DetectedLine>& lines, const DivisionModel& model)
+{
+    std::vector<double> e;
+    e.reserve(lines.size());
+    for (const DetectedLine& l : lines)
+        e.push_back(straightnessError({ l }, model));
+    if (e.empty())
+        return 1e-3;
+    std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+    return std::max(2.0 * e[e.size() / 2], 1e-3);
+}
+
+/** Stage 3 for MODEL_K1_CENTER and MODEL_K1K2_CENTER, alternated with stage 2b.
+
+The lines were associated about the image centre: once the centre moves, points near the border
+move by pixels, so points within max_d of the true lines were missed and others taken. Each round
+therefore refits the lines at the current model and re-associates the points, until the model
+settles.
+
+The centre is weakly determined and a single non-straight edge (an arc, two edges on one Hough
+line) can move it by pixels, since with three or four unknowns some model straightens that edge
+too: measured on synthetic scenes, up to 7 px where the true centre was within 0.5 px of reach.
+So each round first finds the model most lines agree on (a Cauchy loss per line, see
+detail::refineDivisionModelCeres), drops the lines that disagree with it, and only then minimises
+E (Equation 11) itself on the lines that are left: the model returned is E's minimum on them.
+
+Starts from @p model0 (p0 about the image centre) with the lines of @p base (associated at p0,
+before any was dropped); @p lines receives the final ones. */
 RefinementResult refineExtendedModel(const std::vector<Point2f>& points, const std::vector<float>& orientations,
-                                     const std::vector<DetectedLine>& base, const DivisionModel& start,
-                                     const DivisionModel& model0, Size size, const EstimationParams& params,
-                                     std::vector<DetectedLine>& lines, std::vector<String>& warnings)
+                                     const std::vector<DetectedLine>& base, const DivisionModel& model0, Size size,
+                                     const EstimationParams& params, std::vector<DetectedLine>& lines,
+                                     std::vector<String>& warnings)
 {
     const double t0 = detail::nowMs();
     const double R = maxRadius(size, imageCenter(size));
-    std::vector<DetectedLine> current = reassociate(points, orientations, base, start, params);
-    if (current.empty())
-        current = lines;
-    RefinementResult res = refineDivisionModelCeres(current, start, size, params.model, params);
-    int iterations = res.iterations;
+    std::vector<DetectedLine> current = base;
+    DivisionModel model = model0;
+    RefinementResult res;
+    int iterations = 0;
     bool settled = false;
-    for (int round = 0; round < kMaxAssociationRounds; ++round)
+    for (int round = 0; round <= kMaxAssociationRounds; ++round)
     {
-        std::vector<DetectedLine> again = reassociate(points, orientations, current, res.model, params);
-        if (again.empty())
-            break;
-        RefinementResult next = refineDivisionModelCeres(again, res.model, size, params.model, params);
-        iterations += next.iterations;
-        const double change = modelChange(res.model, next.model, R);
-        current = std::move(again);
-        res = next;
-        if (change <= kExtendedTolerance)
+        const RefinementResult robust =
+            detail::refineDivisionModelCeres(current, model, size, params.model, params, robustScale(current, model));
+        dropInconsistentLines(current, robust.model);
+        res = refineDivisionModelCeres(current, robust.model, size, params.model, params);
+        iterations += robust.iterations + res.iterations;
+        const double change = modelChange(model, res.model, R);
+        model = res.model;
+        if (round > 0 && change <= kExtendedTolerance)
         {
             settled = true;
             break;
         }
+        if (round == kMaxAssociationRounds)
+            break;
+        std::vector<DetectedLine> again = reassociate(points, orientations, current, model, params);
+        if (again.empty())
+        {
+            settled = true; // nothing better to associate: current and res still belong together
+            break;
+        }
+        current = std::move(again);
     }
     if (!settled)
         warnings.push_back(format("the %s model and the association of points to lines did not settle in %d rounds; "
@@ -187,21 +221,23 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     std::vector<DetectedLine> lines = associateEdgePoints(points, orientations, model0, hough.lines, params);
     report.timings.association = detail::nowMs() - t;
     if (lines.empty())
-        noLinesFound(report, "no line has enough edge points (min-length)");
+        noLinesFound(report, "no line has enough aligned edge points to stand out from chance (min-length, "
+                             "significance and extent tests)");
 
     // Stage 3, alternated with stage 2b. Points associated at the grid value p0 are those that
     // are straight *at p0*, which pulls the refined p back towards p0 (measured: up to 0.05 on
     // synthetic images with p off the grid). So the lines are refitted at the refined model, the
     // points re-associated and E minimised again, until p settles; the paper does one round.
     //
-    // Which solver: the one-parameter model is refined by Ceres only for REFINE_CERES alone.
-    // REFINE_BOTH refines with Newton and has Ceres refine the same final lines from the same start
-    // (only the solver differs), which Newton's result is checked against. The extended models start
-    // from Newton's one-parameter fit about the image centre (kept in report.newton as the baseline)
-    // and are refined by Ceres (report.ceres, returned) whatever refineMethod says, since Newton
-    // refines p alone.
+    // Which solver: the one-parameter model is refined by Ceres for REFINE_CERES, by Newton
+    // otherwise. REFINE_BOTH then has Ceres refine Newton's final lines from the same start (only
+    // the solver differs) and checks Newton's result against it. The extended models are Ceres's
+    // alone, whatever refineMethod says (Newton refines p only): they start again from p0 and the
+    // lines as associated at p0 (see refineExtendedModel), go to report.ceres and are returned;
+    // with REFINE_NEWTON or REFINE_BOTH, report.newton keeps the paper's one-parameter fit to
+    // compare them with.
     t = detail::nowMs();
-    const bool k1WithCeres = params.model == MODEL_K1 && params.refineMethod == REFINE_CERES;
+    const bool k1WithCeres = params.refineMethod == REFINE_CERES;
     auto refineK1 = [&](const std::vector<DetectedLine>& ls, double pStart) {
         return k1WithCeres ? refineDivisionCeres(ls, pStart, center, report.rMax, params)
                            : refineDivisionNewton(ls, pStart, center, report.rMax, params);
@@ -248,8 +284,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     }
     else if (params.model != MODEL_K1)
     {
-        report.ceres = refineExtendedModel(points, orientations, associatedAtP0, refined.model, model0, size, params,
-                                           lines, report.warnings);
+        report.ceres = refineExtendedModel(points, orientations, associatedAtP0, model0, size, params, lines,
+                                           report.warnings);
         chosen = report.ceres;
         // p and k1 of the report refer to r_max about the refined centre (Equation 5).
         report.rMax = maxRadius(size, chosen.model.center);
@@ -261,6 +297,14 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         report.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
                                          params.maxIterations));
     report.timings.refine = detail::nowMs() - t;
+    // Edges that no admissible model straightens (a circle, a fisheye frame's border) drive the
+    // refinement to the fold p = -0.5 (Equation 8) or far past the searched range.
+    if (chosen.p < kFoldMargin - 0.5 || chosen.p > params.pMax + kBeyondRange)
+    {
+        report.p = chosen.p;
+        noLinesFound(report, "the detected edges are not straight lines under any admissible distortion (the "
+                             "refinement ran to the edge of the valid range of p)");
+    }
 
     report.p = chosen.p;
     report.k1 = chosen.model.k1;

@@ -4,6 +4,51 @@
 namespace cv {
 namespace ld {
 
+//! A line spanning less than this fraction of the image diagonal is dropped (see isSignificant).
+//! Measured: a circle's tangent pieces span 2 % of the diagonal, building.png's shortest line 16 %.
+const double kMinExtent = 0.03;
+
+namespace {
+
+//! log P(X >= n) for X ~ Poisson(mu), n > mu: the first term of the tail times the geometric
+//! bound of the rest (tight when n is well above mu, which is the case that matters here).
+double logPoissonTail(double n, double mu)
+{
+    if (mu <= 0.0)
+        return n > 0 ? -std::numeric_limits<double>::infinity() : 0.0;
+    if (n <= mu)
+        return 0.0;
+    const double first = -mu + n * std::log(mu) - std::lgamma(n + 1.0);
+    return std::min(0.0, first - std::log1p(-mu / (n + 1.0)));
+}
+
+/** Whether a line stands out from chance (an a-contrario test). Edge points scattered at the
+image's density would put mu = density * 2 max_d * L * (2 max_angle / pi) points of matching
+orientation into the band of a line of extent L. The Hough stage picks its lines among
+@p tests candidates (angles x distances x values of p), so on noise or texture it always finds
+some well above mu; a line is kept when even that many candidates would produce its count by
+chance less than once: tests * P(Poisson(mu) >= N) < 1. It must also span kMinExtent of the
+diagonal: shorter ones are tangents of curves as often as lines and say little about distortion.
+The paper keeps every line of min_length points; without this test noise, texture and a circular
+fisheye frame give a confident nonsense model. */
+bool isSignificant(const DetectedLine& line, double density, double diagonal, double tests,
+                   const EstimationParams& params)
+{
+    const double tx = -std::sin(line.line.angle), ty = std::cos(line.line.angle);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const Point2f& q : line.points)
+    {
+        const double t = tx * q.x + ty * q.y;
+        lo = std::min(lo, t);
+        hi = std::max(hi, t);
+    }
+    const double extent = hi - lo;
+    const double chance = density * 2.0 * params.maxDistance * extent * (2.0 * params.maxAngle / 180.0);
+    return extent >= kMinExtent * diagonal && std::log(tests) + logPoissonTail((double)line.points.size(), chance) < 0.0;
+}
+
+} // namespace
+
 std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orientations, const DivisionModel& model,
                                               const std::vector<HoughLine>& lines, const EstimationParams& params)
 {
@@ -30,6 +75,13 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         e[j] = lines[j].distance + nx[j] * model.center.x + ny[j] * model.center.y;
     }
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
+    // Edge density over the region the edges cover (the image, as far as this function knows).
+    const Rect2f box = boundingRect(pts);
+    const double area = std::max(1.0, (double)box.width * box.height);
+    const double density = (double)pts.size() / area;
+    const double diagonal = std::hypot(box.width, box.height);
+    const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
+                         (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
     std::vector<std::vector<int>> members(nl);
     for (size_t i = 0; i < pts.size(); ++i)
     {
@@ -66,6 +118,8 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
             if ((nx[j] * std::cos(angles[i]) + ny[j] * std::sin(angles[i]) > 0) == keepPositive)
                 dl.points.push_back(pts[i]);
         if ((int)dl.points.size() < params.minLength)
+            continue;
+        if (!isSignificant(dl, density, diagonal, tests, params))
             continue;
         result.push_back(std::move(dl));
     }
