@@ -5,7 +5,7 @@ namespace cv {
 namespace ld {
 
 RadialInverseTable::RadialInverseTable(const DivisionModel& model, double maxCorrectedRadius, double step)
-    : step_(step), validLimit_(0.0)
+    : model_(model), step_(step), validLimit_(0.0), exactFrom_(std::numeric_limits<double>::infinity())
 {
     if (!std::isfinite(step) || step <= 0)
         CV_Error_(Error::StsOutOfRange, ("table step must be positive, got %g", step));
@@ -19,12 +19,26 @@ RadialInverseTable::RadialInverseTable(const DivisionModel& model, double maxCor
         if (values_[i] >= 0 && (i == 0 || values_[i - 1] >= 0))
             validLimit_ = i * step;
     }
+    // Linear interpolation errs by about step^2 / 8 |r''|. Near the fold of a pincushion model
+    // r(rHat) turns vertical and no step is fine enough, so from the first node where that bound
+    // passes kInterpolationTolerance the inverse is solved exactly (Equation 13) instead.
+    for (size_t i = 1; i + 1 < n && values_[i + 1] >= 0; ++i)
+    {
+        const double second = std::abs(values_[i + 1] - 2 * values_[i] + values_[i - 1]) / (step * step);
+        if (step * step / 8.0 * second > kInterpolationTolerance)
+        {
+            exactFrom_ = (i - 1) * step;
+            break;
+        }
+    }
 }
 
 double RadialInverseTable::operator()(double rHat) const
 {
     if (!(rHat >= 0) || rHat > validLimit_)
         return -1.0;
+    if (rHat >= exactFrom_)
+        return model_.distortRadius(rHat);
     const double pos = rHat / step_;
     const size_t i = std::min((size_t)pos, values_.size() - 2);
     const double w = pos - (double)i;

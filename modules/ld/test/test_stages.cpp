@@ -1,0 +1,264 @@
+// Each stage of the method on its own: edges (§2), the improved Hough (§3), Newton (§4), the
+// inverse table of the undistortion (§5).
+#include <gtest/gtest.h>
+#include "opencv2/ld.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <map>
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+//! An anti-aliased straight step edge through the image centre with normal angle `theta`.
+Mat renderStepEdge(Size size, double theta)
+{
+    Mat img(size, CV_32F);
+    const double nx = std::cos(theta), ny = std::sin(theta);
+    const Point2d c = imageCenter(size);
+    const int ss = 8; // supersampling per axis
+    for (int y = 0; y < size.height; ++y)
+        for (int x = 0; x < size.width; ++x)
+        {
+            int inside = 0;
+            for (int sy = 0; sy < ss; ++sy)
+                for (int sx = 0; sx < ss; ++sx)
+                {
+                    const double px = x - 0.5 + (sx + 0.5) / ss, py = y - 0.5 + (sy + 0.5) / ss;
+                    inside += nx * (px - c.x) + ny * (py - c.y) > 0;
+                }
+            img.at<float>(y, x) = 60.f + 140.f * inside / (ss * ss);
+        }
+    return img;
+}
+
+TEST(Edges, OrientationOfAStraightEdgeWithinOneDegree)
+{
+    for (double deg : { 0.0, 17.0, 45.0, 63.5, 90.0, 133.0, 200.0, 301.0 })
+    {
+        const double theta = deg * CV_PI / 180.0;
+        const Mat img = renderStepEdge(Size(160, 120), theta);
+        std::vector<Point2f> pts;
+        std::vector<float> ori;
+        detectOrientedEdges(img, pts, ori);
+        int checked = 0;
+        for (size_t i = 0; i < pts.size(); ++i)
+        {
+            // away from the borders, where the reflected smoothing bends the gradient
+            if (pts[i].x < 10 || pts[i].y < 10 || pts[i].x > 150 || pts[i].y > 110)
+                continue;
+            double diff = std::abs(ori[i] - theta);
+            diff = std::fmod(diff, 2 * CV_PI);
+            diff = std::min(diff, 2 * CV_PI - diff);
+            EXPECT_LT(diff * 180.0 / CV_PI, 1.0) << "edge at " << deg << " deg, point " << pts[i];
+            // and the sub-pixel point lies on the edge
+            const Point2d c = imageCenter(img.size());
+            EXPECT_LT(std::abs(std::cos(theta) * (pts[i].x - c.x) + std::sin(theta) * (pts[i].y - c.y)), 0.15);
+            ++checked;
+        }
+        EXPECT_GT(checked, 50) << deg;
+    }
+}
+
+TEST(Edges, UniformImageHasNoEdges)
+{
+    std::vector<Point2f> pts;
+    std::vector<float> ori;
+    detectOrientedEdges(Mat(64, 64, CV_8UC3, Scalar(10, 200, 30)), pts, ori);
+    EXPECT_TRUE(pts.empty());
+    EXPECT_TRUE(ori.empty());
+}
+
+TEST(Edges, AcceptsEveryDocumentedType)
+{
+    const Mat base = renderStepEdge(Size(64, 48), 0.3);
+    for (int depth : { CV_8U, CV_16U, CV_32F })
+        for (int cn : { 1, 3, 4 })
+        {
+            Mat gray;
+            base.convertTo(gray, depth, depth == CV_16U ? 257.0 : 1.0);
+            Mat img;
+            if (cn == 1)
+                img = gray;
+            else
+            {
+                std::vector<Mat> planes(cn, gray);
+                merge(planes, img);
+            }
+            std::vector<Point2f> pts;
+            std::vector<float> ori;
+            Mat edgeMap;
+            detectOrientedEdges(img, pts, ori, 2.0, 0.7, 0.8, edgeMap);
+            EXPECT_GT(pts.size(), 20u) << "depth " << depth << " channels " << cn;
+            EXPECT_EQ(edgeMap.type(), CV_8U);
+            EXPECT_EQ(countNonZero(edgeMap), (int)pts.size());
+        }
+}
+
+//! Straight lines of the corrected plane sampled as distorted edge points with orientations.
+struct DistortedLines
+{
+    std::vector<Point2f> points;
+    std::vector<float> orientations;
+    std::vector<int> lineOf;
+    std::vector<DetectedLine> truthLines;
+};
+
+DistortedLines sampleDistortedLines(const DivisionModel& model, Size size, int count, RNG& rng)
+{
+    DistortedLines out;
+    const Point2d c = model.center;
+    const double rMax = maxRadius(size, c);
+    for (int l = 0; l < count; ++l)
+    {
+        // a random line of the corrected plane passing within 0.8 r_max of the centre
+        const double a = rng.uniform(0.0, CV_PI);
+        const double d = rng.uniform(-0.8, 0.8) * rMax;
+        const Point2d n(std::cos(a), std::sin(a)), t(-n.y, n.x);
+        DetectedLine truth;
+        for (double s = -6 * rMax; s <= 6 * rMax; s += 0.25)
+        {
+            const Point2d q = c + n * d + t * s;
+            const Point2d x = model.distortPoint(q);
+            if (!(x.x >= 0 && x.y >= 0 && x.x <= size.width - 1 && x.y <= size.height - 1))
+                continue;
+            // orientation: normal of the distorted curve, from the tangent of two near samples
+            const Point2d x1 = model.distortPoint(q + t * 0.01), x0 = model.distortPoint(q - t * 0.01);
+            const Point2d dt = x1 - x0;
+            out.points.emplace_back((float)x.x, (float)x.y);
+            out.orientations.push_back((float)std::atan2(dt.x, -dt.y));
+            out.lineOf.push_back(l);
+            truth.points.emplace_back((float)x.x, (float)x.y);
+        }
+        if (truth.points.size() > 200)
+            out.truthLines.push_back(truth);
+        else
+        {
+            // too short inside the image: drop its samples
+            while (!out.lineOf.empty() && out.lineOf.back() == l)
+            {
+                out.lineOf.pop_back();
+                out.points.pop_back();
+                out.orientations.pop_back();
+            }
+        }
+    }
+    return out;
+}
+
+TEST(Hough, FindsTheLinesAndTheGridNeighbourOfTheTrueP)
+{
+    const Size size(800, 600);
+    RNG rng(7);
+    for (double pTrue : { 0.43, 1.27, 2.16 })
+    {
+        const DivisionModel truth = DivisionModel::fromP(pTrue, size);
+        const DistortedLines data = sampleDistortedLines(truth, size, 12, rng);
+        ASSERT_GE(data.truthLines.size(), 6u);
+        EstimationParams params;
+        params.maxLines = (int)data.truthLines.size();
+        const HoughResult hough = houghDivisionLines(data.points, data.orientations, size, params);
+        // a grid neighbour of the truth (one of the two grid values around it)
+        EXPECT_LT(std::abs(hough.p0 - pTrue), params.pStep) << "true p " << pTrue;
+        EXPECT_NEAR(std::round(hough.p0 * 10), hough.p0 * 10, 1e-9);
+        ASSERT_EQ(hough.scores.size(), 31u);
+        EXPECT_EQ((int)hough.lines.size(), params.maxLines);
+        // every true line is one of the N best lines: its points associate to a single Hough line
+        const std::vector<DetectedLine> assoc = associateEdgePoints(
+            data.points, data.orientations, DivisionModel::fromP(hough.p0, size), hough.lines, params);
+        std::map<std::pair<float, float>, int> lineOfPoint;
+        for (size_t i = 0; i < data.points.size(); ++i)
+            lineOfPoint[{ data.points[i].x, data.points[i].y }] = data.lineOf[i];
+        std::map<int, size_t> largestShare; // true line -> most of its points in one detected line
+        for (const DetectedLine& dl : assoc)
+        {
+            std::map<int, size_t> count;
+            for (const Point2f& q : dl.points)
+                ++count[lineOfPoint.at({ q.x, q.y })];
+            for (const auto& c : count)
+                largestShare[c.first] = std::max(largestShare[c.first], c.second);
+        }
+        std::map<int, size_t> sizeOfLine;
+        for (int l : data.lineOf)
+            ++sizeOfLine[l];
+        for (const auto& line : sizeOfLine)
+        {
+            const size_t best = largestShare[line.first];
+            EXPECT_GT(best, line.second * 8 / 10) << "true line " << line.first << " at p " << pTrue;
+        }
+    }
+}
+
+TEST(Hough, ScoreAtPMatchesTheFullSearch)
+{
+    const Size size(640, 480);
+    RNG rng(3);
+    const DistortedLines data = sampleDistortedLines(DivisionModel::fromP(0.9, size), size, 8, rng);
+    EstimationParams params;
+    const HoughResult hough = houghDivisionLines(data.points, data.orientations, size, params);
+    std::vector<HoughLine> lines;
+    const double s = houghScoreAtP(data.points, data.orientations, size, 0.5, params, lines);
+    EXPECT_NEAR(s, hough.scores[5], 1e-6 * s);
+}
+
+TEST(Newton, ConvergesToTheTruePOnExactPoints)
+{
+    const Size size(1024, 768);
+    RNG rng(11);
+    for (double pTrue : { 0.137, 0.91, 1.638, 2.71 })
+    {
+        const DivisionModel truth = DivisionModel::fromP(pTrue, size);
+        const DistortedLines data = sampleDistortedLines(truth, size, 10, rng);
+        const double p0 = std::round(pTrue * 10) / 10;
+        const RefinementResult r = refineDivisionNewton(data.truthLines, p0, imageCenter(size), maxRadius(size, imageCenter(size)));
+        EXPECT_NEAR(r.p, pTrue, 1e-6) << "from p0 " << p0;
+        EXPECT_LT(r.error, 1e-6);
+        EXPECT_LE(r.error, r.error0);
+        EXPECT_TRUE(r.converged);
+        // E of Equation 11 vanishes at the truth on exact points
+        EXPECT_LT(straightnessError(data.truthLines, truth), 1e-6);
+    }
+}
+
+TEST(Undistortion, DistortUndistortRoundTripOverEveryPixel)
+{
+    const Size size(640, 480);
+    for (double p : { -0.45, 0.2, 1.5, 3.0 })
+    {
+        const DivisionModel m = DivisionModel::fromP(p, size);
+        double worst = 0;
+        for (int y = 0; y < size.height; ++y)
+            for (int x = 0; x < size.width; ++x)
+            {
+                const Point2d q(x, y);
+                worst = std::max(worst, cv::norm(m.distortPoint(m.undistortPoint(q)) - q));
+            }
+        EXPECT_LT(worst, 1e-9) << "p = " << p;
+    }
+}
+
+TEST(Undistortion, InverseTableMatchesEquation13)
+{
+    const Size size(1920, 1080);
+    for (double p : { -0.4, 0.3, 1.0, 2.5, 3.0 })
+    {
+        const DivisionModel m = DivisionModel::fromP(p, size);
+        const double rMax = maxRadius(size, m.center);
+        const double rHatMax = m.undistortRadius(rMax) * 1.5;
+        const RadialInverseTable table(m, std::min(rHatMax, 1e5));
+        double worst = 0;
+        // over the corrected radii an undistortion of this image uses, and half as far again
+        for (double rHat = 0; rHat <= std::min(table.validLimit(), rHatMax); rHat += 0.173)
+        {
+            // Equation 13 as the paper writes it
+            const double exact = m.k1 == 0 ? rHat : (1 - std::sqrt(1 - 4 * m.k1 * rHat * rHat)) / (2 * m.k1 * rHat);
+            if (rHat > 0)
+                worst = std::max(worst, std::abs(table(rHat) - exact));
+        }
+        EXPECT_LT(worst, 1e-3) << "p = " << p;
+    }
+}
+
+} // namespace
