@@ -24,6 +24,8 @@ const double kAssociationTolerance = 1e-6;
 //! A refined p this close to the fold -0.5, or this far above p_max, means the lines were not lines.
 const double kFoldMargin = 0.01;
 const double kBeyondRange = 1.0;
+//! ... and so does a refined p farther than this from the Hough's p0 (or 3 grid steps if more).
+const double kMaxRefineShift = 0.5;
 //! A line whose residual is this many times the median one is inconsistent (see below).
 const double kOutlierFactor = 4.0;
 //! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
@@ -299,11 +301,15 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     report.timings.refine = detail::nowMs() - t;
     // Edges that no admissible model straightens (a circle, a fisheye frame's border) drive the
     // refinement to the fold p = -0.5 (Equation 8) or far past the searched range.
-    if (chosen.p < kFoldMargin - 0.5 || chosen.p > params.pMax + kBeyondRange)
+    // The Hough grid puts p0 within half a step of the best p when the lines are lines; a
+    // refinement that travels several steps away found something else to straighten.
+    const double maxShift = std::max(kMaxRefineShift, 3.0 * params.pStep);
+    if (chosen.p < kFoldMargin - 0.5 || chosen.p > params.pMax + kBeyondRange ||
+        (params.model == MODEL_K1 && std::abs(chosen.p - hough.p0) > maxShift))
     {
         report.p = chosen.p;
-        noLinesFound(report, "the detected edges are not straight lines under any admissible distortion (the "
-                             "refinement ran to the edge of the valid range of p)");
+        noLinesFound(report, "the detected edges are not straight lines under one distortion (the refinement ran "
+                             "away from the Hough estimate or to the edge of the valid range of p)");
     }
 
     report.p = chosen.p;

@@ -6,7 +6,7 @@ namespace ld {
 
 //! A line spanning less than this fraction of the image diagonal is dropped (see isSignificant).
 //! Measured: a circle's tangent pieces span 2 % of the diagonal, building.png's shortest line 16 %.
-const double kMinExtent = 0.03;
+const double kMinExtent = 0.05;
 
 namespace {
 
