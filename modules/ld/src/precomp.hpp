@@ -23,6 +23,10 @@ std::vector<Point2f> readPoints(InputArray points, const char* argName);
 //! Reads an InputArray of scalars (vector<float>, CV_32F or CV_64F) as float.
 std::vector<float> readScalars(InputArray values, const char* argName);
 
+//! The straight line that best fits the corrected points (the minimiser of Equation 10), in
+//! corrected image coordinates; votes are left 0.
+HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionModel& model);
+
 //! Validates the parameters and the image size the Hough stage works on.
 void checkImageSize(Size imageSize, const char* argName);
 

@@ -6,40 +6,72 @@ namespace ld {
 
 namespace detail {
 
-/** Sum of squared distances of points to their best line (Equation 10 at its minimum).
+namespace {
 
-The minimiser of sum (cos a x + sin a y + d)^2 is the total-least-squares line through the
-centroid; its residual is the smaller eigenvalue of the 2x2 scatter matrix. Coordinates are
-centred first (two passes) so that the scatter does not lose digits to large coordinates. */
-double lineResidual(const std::vector<Point2f>& points, const DivisionModel& model, std::vector<Point2d>& scratch)
+//! Centroid and centred second moments of the corrected points of a line.
+struct CorrectedScatter
 {
+    double mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0;
+};
+
+/** Coordinates are centred first (two passes) so that the moments do not lose digits to large
+coordinates. */
+CorrectedScatter scatterOfCorrected(const std::vector<Point2f>& points, const DivisionModel& model,
+                                    std::vector<Point2d>& scratch)
+{
+    CorrectedScatter s;
     const size_t n = points.size();
-    if (n < 2)
-        return 0.0;
     scratch.resize(n);
-    double mx = 0, my = 0;
     for (size_t i = 0; i < n; ++i)
     {
         scratch[i] = model.undistortPoint(Point2d(points[i].x, points[i].y));
-        mx += scratch[i].x;
-        my += scratch[i].y;
+        s.mx += scratch[i].x;
+        s.my += scratch[i].y;
     }
-    mx /= (double)n;
-    my /= (double)n;
-    double sxx = 0, sxy = 0, syy = 0;
+    s.mx /= (double)n;
+    s.my /= (double)n;
     for (const Point2d& q : scratch)
     {
-        const double dx = q.x - mx, dy = q.y - my;
-        sxx += dx * dx;
-        sxy += dx * dy;
-        syy += dy * dy;
+        const double dx = q.x - s.mx, dy = q.y - s.my;
+        s.sxx += dx * dx;
+        s.sxy += dx * dy;
+        s.syy += dy * dy;
     }
-    const double half = 0.5 * (sxx - syy);
+    return s;
+}
+
+} // namespace
+
+/** Sum of squared distances of points to their best line (Equation 10 at its minimum).
+
+The minimiser of sum (cos a x + sin a y + d)^2 is the total-least-squares line through the
+centroid; its residual is the smaller eigenvalue of the 2x2 scatter matrix. */
+double lineResidual(const std::vector<Point2f>& points, const DivisionModel& model, std::vector<Point2d>& scratch)
+{
+    if (points.size() < 2)
+        return 0.0;
+    const CorrectedScatter s = scatterOfCorrected(points, model, scratch);
+    const double half = 0.5 * (s.sxx - s.syy);
     // smaller eigenvalue, written to avoid cancellation: (sxx syy - sxy^2) / larger eigenvalue
-    const double larger = 0.5 * (sxx + syy) + std::sqrt(half * half + sxy * sxy);
+    const double larger = 0.5 * (s.sxx + s.syy) + std::sqrt(half * half + s.sxy * s.sxy);
     if (larger <= 0.0)
         return 0.0;
-    return std::max(0.0, (sxx * syy - sxy * sxy) / larger);
+    return std::max(0.0, (s.sxx * s.syy - s.sxy * s.sxy) / larger);
+}
+
+HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionModel& model)
+{
+    HoughLine l;
+    if (points.size() < 2)
+        return l;
+    std::vector<Point2d> scratch;
+    const CorrectedScatter s = scatterOfCorrected(points, model, scratch);
+    // The normal is the eigenvector of the smaller eigenvalue: the major axis turned by 90 deg.
+    double a = 0.5 * std::atan2(2 * s.sxy, s.sxx - s.syy) + CV_PI / 2;
+    a = std::fmod(a + 2 * CV_PI, CV_PI);
+    l.angle = a;
+    l.distance = -(std::cos(a) * s.mx + std::sin(a) * s.my);
+    return l;
 }
 
 } // namespace detail
@@ -62,40 +94,3 @@ double straightnessError(const std::vector<DetectedLine>& lines, const DivisionM
 } // namespace ld
 } // namespace cv
 
-namespace cv {
-namespace ld {
-namespace detail {
-
-HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionModel& model)
-{
-    HoughLine l;
-    if (points.size() < 2)
-        return l;
-    double mx = 0, my = 0;
-    std::vector<Point2d> q(points.size());
-    for (size_t i = 0; i < points.size(); ++i)
-    {
-        q[i] = model.undistortPoint(Point2d(points[i].x, points[i].y));
-        mx += q[i].x;
-        my += q[i].y;
-    }
-    mx /= (double)q.size();
-    my /= (double)q.size();
-    double sxx = 0, sxy = 0, syy = 0;
-    for (const Point2d& v : q)
-    {
-        sxx += (v.x - mx) * (v.x - mx);
-        sxy += (v.x - mx) * (v.y - my);
-        syy += (v.y - my) * (v.y - my);
-    }
-    // The normal is the eigenvector of the smaller eigenvalue: angle of the major axis + 90 deg.
-    double a = 0.5 * std::atan2(2 * sxy, sxx - syy) + CV_PI / 2;
-    a = std::fmod(a + 2 * CV_PI, CV_PI);
-    l.angle = a;
-    l.distance = -(std::cos(a) * mx + std::sin(a) * my);
-    return l;
-}
-
-} // namespace detail
-} // namespace ld
-} // namespace cv
