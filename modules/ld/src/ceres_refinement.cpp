@@ -2,6 +2,7 @@
 // (the distortion centre, k2). Built as a stub that throws StsNotImplemented without Ceres.
 #include "precomp.hpp"
 #include "ld_config.hpp"
+#include "ceres_refinement_detail.hpp"
 
 #if LD_HAVE_CERES
 #include <ceres/ceres.h>
@@ -170,7 +171,7 @@ struct SolveOutcome
 
 template <int K>
 SolveOutcome solve(const std::vector<DetectedLine>& lines, Point2d c0, double R, const double* x0, double fixedK2n,
-                   bool wall, const EstimationParams& params)
+                   bool wall, double robustScale, const EstimationParams& params)
 {
     SolveOutcome out;
     for (int i = 0; i < K; ++i)
@@ -183,9 +184,13 @@ SolveOutcome solve(const std::vector<DetectedLine>& lines, Point2d c0, double R,
         if (l.points.size() < 2)
             continue;
         auto* functor = new LineResiduals<K>(l.points, c0, R, fixedK2n, wall);
+        // The loss sees a line's sum of squared distances, N(j) times its mean: the scale is the
+        // mean squared distance up to which a line counts in full.
+        ceres::LossFunction* loss =
+            robustScale > 0 ? new ceres::CauchyLoss(std::sqrt(robustScale * (double)l.points.size())) : nullptr;
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<LineResiduals<K>, ceres::DYNAMIC, K>(functor, (int)l.points.size()),
-            nullptr, out.x);
+            loss, out.x);
         ++blocks;
     }
     if (blocks == 0)
@@ -219,13 +224,13 @@ SolveOutcome solve(const std::vector<DetectedLine>& lines, Point2d c0, double R,
 }
 
 SolveOutcome solveKind(int modelKind, const std::vector<DetectedLine>& lines, Point2d c0, double R, const double* x0,
-                       double fixedK2n, bool wall, const EstimationParams& params)
+                       double fixedK2n, bool wall, double robustScale, const EstimationParams& params)
 {
     switch (modelKind)
     {
-    case MODEL_K1: return solve<1>(lines, c0, R, x0, fixedK2n, wall, params);
-    case MODEL_K1_CENTER: return solve<3>(lines, c0, R, x0, fixedK2n, wall, params);
-    default: return solve<4>(lines, c0, R, x0, fixedK2n, wall, params);
+    case MODEL_K1: return solve<1>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
+    case MODEL_K1_CENTER: return solve<3>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
+    default: return solve<4>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
     }
 }
 
@@ -244,7 +249,7 @@ RefinementResult refineDivisionCeres(const std::vector<DetectedLine>& lines, dou
     const DivisionModel initial = DivisionModel::fromPWithCenter(p0, center, rMax);
     res.error0 = straightnessError(lines, initial);
     const double x0[1] = { initial.k1 * rMax * rMax };
-    const SolveOutcome s = solveKind(MODEL_K1, lines, center, rMax, x0, 0.0, true, params);
+    const SolveOutcome s = solveKind(MODEL_K1, lines, center, rMax, x0, 0.0, true, 0.0, params);
     res.model = DivisionModel(s.x[0] / (rMax * rMax), center, 0.0);
     res.p = res.model.toP(rMax);
     res.error = straightnessError(lines, res.model);
@@ -257,7 +262,16 @@ RefinementResult refineDivisionCeres(const std::vector<DetectedLine>& lines, dou
 RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>& lines, const DivisionModel& initial,
                                           Size imageSize, int modelKind, const EstimationParams& params)
 {
+    return detail::refineDivisionModelCeres(lines, initial, imageSize, modelKind, params, 0.0);
+}
+
+RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine>& lines, const DivisionModel& initial,
+                                                  Size imageSize, int modelKind, const EstimationParams& params,
+                                                  double robustScale)
+{
     params.validate();
+    if (!std::isfinite(robustScale) || robustScale < 0)
+        CV_Error_(Error::StsOutOfRange, ("robustScale must be finite and >= 0, got %g", robustScale));
     checkKind(modelKind);
     if (imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error_(Error::StsBadSize, ("image size must be positive, got %dx%d", imageSize.width, imageSize.height));
@@ -272,7 +286,7 @@ RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>& lines
     // Only the fixed-centre one-parameter model has Equation 8 as a simple bound; the others are
     // checked for folding once refined.
     const bool wall = modelKind == MODEL_K1 && initial.k2 == 0.0;
-    const SolveOutcome s = solveKind(modelKind, lines, c0, R, x0, initial.k2 * R2 * R2, wall, params);
+    const SolveOutcome s = solveKind(modelKind, lines, c0, R, x0, initial.k2 * R2 * R2, wall, robustScale, params);
     DivisionModel m(s.x[0] / R2, c0, initial.k2);
     if (modelKind != MODEL_K1)
         m.center = Point2d(c0.x + R * s.x[1], c0.y + R * s.x[2]);
@@ -309,8 +323,14 @@ RefinementResult refineDivisionCeres(const std::vector<DetectedLine>&, double, P
     noCeres("refineDivisionCeres (the Ceres refinement)");
 }
 
-RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>&, const DivisionModel&, Size, int modelKind,
-                                          const EstimationParams&)
+RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>& lines, const DivisionModel& initial,
+                                          Size imageSize, int modelKind, const EstimationParams& params)
+{
+    return detail::refineDivisionModelCeres(lines, initial, imageSize, modelKind, params, 0.0);
+}
+
+RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine>&, const DivisionModel&, Size,
+                                                  int modelKind, const EstimationParams&, double)
 {
     checkKind(modelKind);
     noCeres("refineDivisionModelCeres (the Ceres refinement and the k1-center / k1k2-center models)");

@@ -108,27 +108,34 @@ double DivisionModel::distortRadius(double rHat) const
         return 2.0 * rHat / (1.0 + std::sqrt(disc));
     }
     // Two parameters: solve r / D(r) = rHat on [0, rLimit] where the map is increasing.
-    // Bisection keeps the bracket, Newton speeds it up.
+    // Bisection keeps the bracket, Newton speeds it up. When rLimit is a pole of D (barrel k1 and
+    // k2 < 0) the corrected radius tends to +infinity there, and D rounds to either sign at the
+    // computed root: past the pole counts as +infinity, so every rHat is reached before it.
+    auto corrected = [this](double r) {
+        const double r2 = r * r;
+        const double D = 1.0 + k1 * r2 + k2 * r2 * r2;
+        return D > 0.0 ? r / D : std::numeric_limits<double>::infinity();
+    };
     const double rLimit = monotonicRadius();
     double lo = 0.0, hi;
     if (std::isinf(rLimit))
     {
         hi = std::max(1.0, rHat);
-        while (undistortRadius(hi) < rHat && hi < 1e12)
+        while (corrected(hi) < rHat && hi < 1e12)
             hi *= 2.0;
-        if (undistortRadius(hi) < rHat)
+        if (corrected(hi) < rHat)
             return -1.0;
     }
     else
     {
         hi = rLimit;
-        if (undistortRadius(hi) < rHat)
+        if (corrected(hi) < rHat)
             return -1.0;
     }
     double r = std::min(rHat, hi);
     for (int it = 0; it < 100; ++it)
     {
-        const double f = undistortRadius(r) - rHat;
+        const double f = corrected(r) - rHat;
         if (f > 0) hi = r; else lo = r;
         const double r2 = r * r;
         const double D = 1.0 + k1 * r2 + k2 * r2 * r2;

@@ -6,10 +6,6 @@
 namespace cv {
 namespace ld {
 
-namespace detail {
-HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionModel& model);
-}
-
 EstimationReport::EstimationReport()
     : linesFound(false), rMax(0), p0(0), p(0), k1(0), error0(0), error(0), numEdgePoints(0), numLines(0), numPoints(0)
 {
@@ -111,8 +107,9 @@ settles.
 
 The centre is weakly determined and a single non-straight edge (an arc, two edges on one Hough
 line) can move it by pixels, since with three or four unknowns some model straightens that edge
-too: measured on synthetic scenes, up to 7 px where the true centre was within 0.5 px of reach.
-So each round first finds the model most lines agree on (a Cauchy loss per line, see
+too (measured on synthetic segment scenes: centre errors up to 7 px with plain E and outlier
+rejection at the current model, about 1 px with the robust step below). So each round first
+finds the model most lines agree on (a Cauchy loss per line, see
 detail::refineDivisionModelCeres), drops the lines that disagree with it, and only then minimises
 E (Equation 11) itself on the lines that are left: the model returned is E's minimum on them.
 

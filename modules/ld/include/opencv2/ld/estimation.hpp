@@ -55,7 +55,8 @@ whole method of the paper (stages 1-3 of Table 1).
 @param image 1, 3 or 4 channels (gray, BGR, BGRA) of CV_8U, CV_16U or CV_32F, at least 8x8.
 @param params estimation parameters (validated first: a bad one throws, naming it).
 @param report optional; filled with p0, p, E(p0), E(p), the lines, the score curve, timings.
-@return the model, centred on the image centre ((w-1)/2, (h-1)/2).
+@return the model: centred on the image centre ((w-1)/2, (h-1)/2) for MODEL_K1 (the paper), with
+the refined centre (and k2) for MODEL_K1_CENTER / MODEL_K1K2_CENTER.
 
 @throws cv::Exception with code cv::Error::StsObjectNotFound and a message starting with
 "no lines found" when the image holds no usable straight line (uniform image, noise, ...): the

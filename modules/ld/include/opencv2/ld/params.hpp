@@ -14,7 +14,8 @@ enum RefineMethod
 {
     REFINE_NEWTON = 0, //!< damped Newton on E(p), the paper's Algorithm 2
     REFINE_CERES  = 1, //!< Ceres on the same cost (needs a build with Ceres)
-    REFINE_BOTH   = 2  //!< both; Newton's result is used, Ceres cross-checks it
+    REFINE_BOTH   = 2  //!< both; Newton's result is used, Ceres cross-checks it (one-parameter model;
+                       //!< the extended models are always refined by Ceres)
 };
 
 //! Which distortion model stage 3 fits (models past k1 need Ceres).
