@@ -9,17 +9,23 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ld.hpp>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <sstream>
 #include <string>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
 namespace {
@@ -45,7 +51,9 @@ struct Options
     std::string saveModel, applyModel, exportOpenCV;
     double alpha = -1.0;
     bool alphaGiven = false;
-    bool demo = false, quiet = false;
+    bool demo = false, quiet = false, joint = false;
+    bool folderInput = false; // an input was a folder: outputs go to folders as for several inputs
+    int jobs = 0; // 0: as many images at once as OpenCV has threads
     ld::EstimationParams params;
 };
 
@@ -88,6 +96,8 @@ void printHelp(Options& o)
     std::printf(
         "Usage: ld_correct INPUT [INPUT...] [-o OUTPUT] [--json PATH|-] [--edges PATH] [--lines PATH]\n"
         "                  [--score-plot PATH] [estimation parameters]\n"
+        "       ld_correct --joint INPUT [INPUT...] [-o FOLDER] [...]\n"
+        "       ld_correct --apply-model FILE INPUT [INPUT...] [-o FOLDER]\n"
         "       ld_correct --demo [-o OUTPUT] [...]\n\n"
         "Estimates the radial lens distortion of each photograph from its distorted straight lines\n"
         "(one-parameter division model, Aleman-Flores et al., IPOL 2014) and writes the corrected image.\n"
@@ -103,8 +113,11 @@ void printHelp(Options& o)
         "  --save-model FILE     write the estimated model (cv::FileStorage: .yml, .json, .xml)\n"
         "  --apply-model FILE    correct every input with a saved model, no estimation\n"
         "  --export-opencv FILE  write OpenCV camera matrix + rational and fisheye coefficients with their fit error\n"
+        "  --joint               one model from all the inputs together (same camera, same size), then\n"
+        "                        every input corrected with it\n"
+        "  --jobs N              images processed at once (default: one per CPU; 1: one after the other)\n"
         "  --demo                render a distorted synthetic facade and correct it (no input needed)\n"
-        "  --quiet               no summary line on stderr\n\n"
+        "  --quiet               no summary line on stderr (and no progress line on a terminal)\n\n"
         "Estimation parameters (defaults are the paper's Tables 2 and 3):\n");
     const ld::EstimationParams defaults;
     for (const NumericOption& n : numericOptions(o))
@@ -139,6 +152,50 @@ double parseNumber(const std::string& name, const std::string& text, bool intege
     if (integer && (v != std::floor(v) || std::abs(v) > 1e9))
         usageError("--" + name + " expects an integer, got '" + text + "'");
     return v;
+}
+
+bool isDirectory(const std::string& path);
+
+/** Inputs with every folder replaced by the image files in it (by extension, sorted by name, not
+recursive), so that a folder of photographs can be corrected with one command. */
+std::vector<std::string> expandFolders(const std::vector<std::string>& inputs, bool& anyFolder)
+{
+    static const char* const kImageExtensions[] = { ".png", ".jpg", ".jpeg", ".jpe", ".tif", ".tiff", ".bmp",
+                                                    ".dib", ".webp", ".pgm", ".ppm", ".pbm", ".pnm", ".pxm",
+                                                    ".pfm", ".exr", ".hdr", ".pic", ".jp2", ".sr", ".ras" };
+    std::vector<std::string> out;
+    for (const std::string& input : inputs)
+    {
+        if (!isDirectory(input))
+        {
+            out.push_back(input);
+            continue;
+        }
+        anyFolder = true;
+        std::vector<std::string> found;
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(input, ec))
+        {
+            if (!entry.is_regular_file(ec))
+                continue;
+            std::string ext = entry.path().extension().string();
+            for (char& ch : ext)
+                ch = (char)std::tolower((unsigned char)ch);
+            for (const char* known : kImageExtensions)
+                if (ext == known)
+                {
+                    found.push_back(entry.path().string());
+                    break;
+                }
+        }
+        if (ec)
+            usageError("cannot list the folder '" + input + "': " + ec.message());
+        if (found.empty())
+            usageError("the folder '" + input + "' holds no image file (.png, .jpg, .tif, ...)");
+        std::sort(found.begin(), found.end());
+        out.insert(out.end(), found.begin(), found.end());
+    }
+    return out;
 }
 
 Options parseCommandLine(int argc, char** argv)
@@ -190,6 +247,15 @@ Options parseCommandLine(int argc, char** argv)
             usageError("unknown option '" + arg + "'");
         if (name == "demo") { o.demo = true; continue; }
         if (name == "quiet") { o.quiet = true; continue; }
+        if (name == "joint") { o.joint = true; continue; }
+        if (name == "jobs")
+        {
+            const double v = parseNumber(name, takeValue(), true);
+            if (v < 1 || v > 1024)
+                usageError("--jobs must be between 1 and 1024");
+            o.jobs = (int)v;
+            continue;
+        }
         if (name == "fast-search") { o.params.fastSearch = true; continue; }
         if (name == "pixel-edges") { o.params.subpixelEdges = false; continue; }
         if (name == "alpha")
@@ -237,6 +303,7 @@ Options parseCommandLine(int argc, char** argv)
         if (!known)
             usageError("unknown option '" + arg + "'");
     }
+    o.inputs = expandFolders(o.inputs, o.folderInput);
     if (o.inputs.empty() && !o.demo)
         usageError("no input image");
     try
@@ -249,6 +316,10 @@ Options parseCommandLine(int argc, char** argv)
     }
     if (!o.applyModel.empty() && (!o.saveModel.empty()))
         usageError("--apply-model and --save-model cannot be combined");
+    if (o.joint && !o.applyModel.empty())
+        usageError("--joint estimates a model, --apply-model uses a saved one: choose one");
+    if (o.joint && o.params.model != ld::MODEL_K1)
+        usageError("--joint fits the one-parameter model only (--model k1)");
     return o;
 }
 
@@ -288,7 +359,8 @@ std::string outputPath(const std::string& path, const std::string& input, const 
 {
     if (path.empty())
         return std::string();
-    if (!many)
+    // One input and an existing folder: the output goes into it, named as for several inputs.
+    if (!many && !isDirectory(path))
         return path;
     if (!isDirectory(path) && mkdir(path.c_str(), 0777) != 0 && !isDirectory(path))
         throw std::runtime_error("cannot create the output folder '" + path + "': " + std::strerror(errno));
@@ -386,6 +458,8 @@ struct InputResult
     ld::DivisionModel model;
     ld::EstimationReport report;
     bool estimated = false;
+    //! --joint: the estimate this input took part in (shared by every input of it).
+    std::shared_ptr<const ld::JointEstimationReport> joint;
     double readMs = 0, estimateMs = 0, undistortMs = 0, writeMs = 0, totalMs = 0;
 };
 
@@ -473,17 +547,16 @@ void processImage(const Options& o, const std::string& name, const Mat& image, b
     r.ok = true;
 }
 
-void processInput(const Options& o, const std::string& path, bool many, InputResult& r,
-                  const ld::DivisionModel* fixedModel)
+//! Reads input @p path into @p image; false (and r.failure says why) when it cannot.
+bool readInput(const std::string& path, InputResult& r, Mat& image)
 {
     const double t0 = nowMs();
     r.image = path;
     if (!fileExists(path))
     {
         r.failure = { EXIT_INPUT, "unreadable", "no such file" };
-        return;
+        return false;
     }
-    Mat image;
     try
     {
         image = imread(path, IMREAD_UNCHANGED);
@@ -491,14 +564,22 @@ void processInput(const Options& o, const std::string& path, bool many, InputRes
     catch (const cv::Exception& e)
     {
         r.failure = { EXIT_INPUT, "unreadable", "cannot decode the image: " + e.err };
-        return;
+        return false;
     }
     r.readMs = nowMs() - t0;
     if (image.empty())
     {
         r.failure = { EXIT_INPUT, "unreadable", "not an image OpenCV can read (or an empty file)" };
-        return;
+        return false;
     }
+    return true;
+}
+
+//! processImage, with anything it throws turned into this input's failure.
+void processReadImage(const Options& o, const std::string& path, const Mat& image, bool many, InputResult& r,
+                      const ld::DivisionModel* fixedModel)
+{
+    const double t0 = nowMs();
     try
     {
         processImage(o, path, image, many, r, fixedModel);
@@ -508,7 +589,163 @@ void processInput(const Options& o, const std::string& path, bool many, InputRes
         r.ok = false;
         r.failure = { EXIT_INPUT, "write_failed", e.what() };
     }
-    r.totalMs = nowMs() - t0;
+    r.totalMs = r.readMs + (nowMs() - t0);
+}
+
+void processInput(const Options& o, const std::string& path, bool many, InputResult& r,
+                  const ld::DivisionModel* fixedModel)
+{
+    Mat image;
+    if (readInput(path, r, image))
+        processReadImage(o, path, image, many, r, fixedModel);
+}
+
+/** "[k/N] name" on stderr, rewritten in place, while many inputs are processed, when stderr is a
+terminal (a log file or a pipe gets only the summary lines). Safe to call from worker threads. */
+class Progress
+{
+public:
+    Progress(const Options& o, size_t total)
+        : enabled_(!o.quiet && total > 1 && isatty(fileno(stderr))), total_(total)
+    {
+    }
+    ~Progress() { clear(); }
+    void stage(const std::string& what)
+    {
+        if (!enabled_)
+            return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        show(what);
+    }
+    void done(const std::string& name)
+    {
+        if (!enabled_)
+            return;
+        const size_t k = ++done_;
+        std::lock_guard<std::mutex> lock(mutex_);
+        show(format("[%zu/%zu] %s", k, total_, name.c_str()));
+    }
+    void clear()
+    {
+        if (!enabled_ || !shown_)
+            return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::fputs("\r\033[K", stderr);
+        std::fflush(stderr);
+        shown_ = false;
+    }
+
+private:
+    void show(const std::string& text)
+    {
+        // One terminal line: a long path would wrap, and \r would then rewrite only its tail.
+        std::string line = "ld_correct: " + text;
+        if (line.size() > 79)
+            line = line.substr(0, 76) + "...";
+        std::fprintf(stderr, "\r\033[K%s", line.c_str());
+        std::fflush(stderr);
+        shown_ = true;
+    }
+    const bool enabled_;
+    const size_t total_;
+    std::atomic<size_t> done_{ 0 };
+    std::mutex mutex_;
+    bool shown_ = false;
+};
+
+/** Runs body(i) for every input, several at once unless --jobs 1. Each image's own estimate is
+then sequential (OpenCV runs a nested parallel_for_ serially), which for many images is faster
+than one image at a time with every core on it: the Hough stage does not scale to all cores. */
+void forEachInput(const Options& o, size_t n, const std::function<void(size_t)>& body)
+{
+    if (n <= 1 || o.jobs == 1)
+    {
+        for (size_t i = 0; i < n; ++i)
+            body(i);
+        return;
+    }
+    const int threadsBefore = getNumThreads();
+    if (o.jobs > 0)
+        setNumThreads(o.jobs);
+    parallel_for_(Range(0, (int)n), [&](const Range& range) {
+        for (int i = range.start; i < range.end; ++i)
+            body((size_t)i);
+    }, (double)n);
+    setNumThreads(threadsBefore);
+}
+
+/** --joint: every readable input of the first one's size feeds one estimate; each is then
+corrected with that model. Inputs of another size fail alone, as unreadable ones do. */
+void processJoint(const Options& o, std::vector<InputResult>& results, Progress& progress)
+{
+    const size_t n = o.inputs.size();
+    const bool many = n > 1 || o.folderInput;
+    std::vector<Mat> images(n);
+    progress.stage("reading the inputs");
+    forEachInput(o, n, [&](size_t i) { readInput(o.inputs[i], results[i], images[i]); });
+    std::vector<size_t> used;
+    std::vector<Mat> batch;
+    for (size_t i = 0; i < n; ++i)
+    {
+        if (images[i].empty())
+            continue;
+        if (!batch.empty() && images[i].size() != batch.front().size())
+        {
+            results[i].size = images[i].size();
+            results[i].failure = { EXIT_INPUT, "size_mismatch",
+                                   format("--joint needs images of one size: this one is %dx%d, %s is %dx%d",
+                                          images[i].cols, images[i].rows, o.inputs[used.front()].c_str(),
+                                          batch.front().cols, batch.front().rows) };
+            continue;
+        }
+        used.push_back(i);
+        batch.push_back(images[i]);
+    }
+    if (batch.empty())
+        return;
+    progress.stage(format("estimating one model from %zu images", batch.size()));
+    auto report = std::make_shared<ld::JointEstimationReport>();
+    ld::DivisionModel model;
+    const double t0 = nowMs();
+    try
+    {
+        model = ld::estimateDivisionModelJoint(batch, o.params, report.get());
+    }
+    catch (const cv::Exception& e)
+    {
+        const InputFailure f = failureOf(e);
+        for (size_t i : used)
+        {
+            results[i].size = images[i].size();
+            results[i].channels = images[i].channels();
+            results[i].estimated = true;
+            results[i].failure = f;
+        }
+        return;
+    }
+    const double estimateMs = nowMs() - t0;
+    forEachInput(o, used.size(), [&](size_t k) {
+        const size_t i = used[k];
+        InputResult& r = results[i];
+        r.estimated = true;
+        r.joint = report;
+        // The image's lines and E, with the joint estimate's p0 and score curve: the model
+        // comes from that curve, so the score plot and the JSON show it.
+        r.report = report->images[k];
+        r.report.p0 = report->joint.p0;
+        r.report.pValues = report->joint.pValues;
+        r.report.houghScores = report->joint.houghScores;
+        r.report.warnings = report->joint.warnings;
+        r.report.newton = report->joint.newton;
+        r.report.ceres = report->joint.ceres;
+        r.report.timings.hough = report->joint.timings.hough;
+        r.report.timings.association = report->joint.timings.association;
+        r.report.timings.refine = report->joint.timings.refine;
+        r.report.timings.total = report->joint.timings.total;
+        r.estimateMs = estimateMs;
+        processReadImage(o, o.inputs[i], images[i], many, r, &model);
+        progress.done(o.inputs[i]);
+    });
 }
 
 void writeResultJson(JsonWriter& j, const InputResult& r)
@@ -542,6 +779,19 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
     j.endObject();
     if (r.estimated)
     {
+        if (r.joint)
+        {
+            const ld::EstimationReport& jr = r.joint->joint;
+            j.key("joint").beginObject();
+            j.key("num_images").value((int)r.joint->images.size());
+            j.key("p0").value(jr.p0);
+            j.key("error0").value(jr.error0);
+            j.key("error").value(jr.error);
+            j.key("num_lines").value(jr.numLines);
+            j.key("num_points").value(jr.numPoints);
+            j.key("num_edge_points").value(jr.numEdgePoints);
+            j.endObject();
+        }
         j.key("p0").value(rep.p0);
         j.key("error0").value(rep.error0);
         j.key("error").value(rep.error);
@@ -619,7 +869,12 @@ void printSummary(const InputResult& r)
         std::fprintf(stderr, "ld_correct: %s: %s\n", r.image.c_str(), r.failure.message.c_str());
         return;
     }
-    if (r.estimated)
+    if (r.joint)
+        std::fprintf(stderr, "%s: joint p = %.4f (p0 = %.2f) from %zu images, k1 = %.6g; this image: %d lines, %d points, "
+                     "E = %.4g px^2\n",
+                     r.image.c_str(), r.report.p, r.report.p0, r.joint->images.size(), r.model.k1, r.report.numLines,
+                     r.report.numPoints, r.report.error);
+    else if (r.estimated)
         std::fprintf(stderr, "%s: p = %.4f (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = %.4g), %.0f ms\n",
                      r.image.c_str(), r.report.p, r.report.p0, r.model.k1, r.report.numLines, r.report.numPoints,
                      r.report.error, r.report.error0, r.estimateMs);
@@ -682,10 +937,17 @@ int main(int argc, char** argv)
     }
     else
     {
-        const bool many = o.inputs.size() > 1;
+        const bool many = o.inputs.size() > 1 || o.folderInput;
         results.resize(o.inputs.size());
-        for (size_t i = 0; i < o.inputs.size(); ++i)
-            processInput(o, o.inputs[i], many, results[i], fixedModel);
+        Progress progress(o, o.inputs.size());
+        if (o.joint)
+            processJoint(o, results, progress);
+        else
+            forEachInput(o, o.inputs.size(), [&](size_t i) {
+                processInput(o, o.inputs[i], many, results[i], fixedModel);
+                progress.done(o.inputs[i]);
+            });
+        progress.clear();
     }
 
     int exitCode = EXIT_OK;

@@ -3,7 +3,11 @@
 #  - standalone, from ld's top-level CMakeLists.txt against the system OpenCV.
 if(COMMAND ocv_define_module)
   set(the_description "Automatic lens distortion correction with one-parameter division models")
-  ocv_define_module(ld opencv_core opencv_imgproc opencv_calib3d WRAP python)
+  # OpenCV's build has no Ceres for its modules; the sources still include the private config
+  # header, and ocv_define_module puts this binary dir on their include path.
+  set(LD_HAVE_CERES 0)
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/ld_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ld_config.hpp @ONLY)
+  ocv_define_module(ld opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs WRAP python)
   return()
 endif()
 
@@ -18,13 +22,27 @@ if(LD_WITH_CERES AND Ceres_FOUND)
 endif()
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/ld_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ld_config.hpp @ONLY)
 
-add_library(ld ${LD_SOURCES} ${LD_HEADERS})
+# Shared by default: an installed shared ld carries its private dependencies (Ceres) inside, so a
+# consumer needs only OpenCV. BUILD_SHARED_LIBS, when set, or LD_BUILD_SHARED choose. Symbols keep
+# the default visibility (CV_EXPORTS is visibility("default") anyway).
+if(DEFINED BUILD_SHARED_LIBS)
+  set(LD_BUILD_SHARED_DEFAULT ${BUILD_SHARED_LIBS})
+else()
+  set(LD_BUILD_SHARED_DEFAULT ON)
+endif()
+option(LD_BUILD_SHARED "Build libopencv_ld as a shared library (OFF: static)" ${LD_BUILD_SHARED_DEFAULT})
+if(LD_BUILD_SHARED)
+  set(LD_LIBRARY_TYPE SHARED)
+else()
+  set(LD_LIBRARY_TYPE STATIC)
+endif()
+add_library(ld ${LD_LIBRARY_TYPE} ${LD_SOURCES} ${LD_HEADERS})
 add_library(ld::ld ALIAS ld)
 set_target_properties(ld PROPERTIES OUTPUT_NAME opencv_ld VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(ld
   PUBLIC  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(ld PUBLIC opencv_core opencv_imgproc opencv_calib3d PRIVATE Eigen3::Eigen)
+target_link_libraries(ld PUBLIC opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs PRIVATE Eigen3::Eigen)
 if(LD_HAVE_CERES)
   target_link_libraries(ld PRIVATE Ceres::ceres)
 endif()

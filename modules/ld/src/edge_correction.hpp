@@ -4,6 +4,7 @@
 #define OPENCV_LD_EDGE_CORRECTION_HPP
 
 #include "precomp.hpp"
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace cv {
 namespace ld {
@@ -45,44 +46,171 @@ inline CenteredEdges centerEdges(const std::vector<Point2f>& points, const std::
     return e;
 }
 
-/** Corrects every point and its normal with the division model (k1, k2).
+/** Corrected normal orientation, folded into [0, pi), of the edge at centred position (ux, uy)
+with unit normal (nx, ny), under the division model (k1, k2).
 
 A radial map x -> c + g(r)(x - c) has Jacobian g I + (g'/r) u u^T (u = x - c), so the tangent t
 of an edge becomes t + mu u with mu = (g' / (r g)) (u . t) = -(2 k1 + 4 k2 r^2) g (u . t); the
 corrected normal is that tangent turned by -90 degrees. This is the paper's Update_orientation. */
+inline float correctedOrientation(float ux, float uy, float nx, float ny, float r2, float g, float fk1, float fk2)
+{
+    const float pi = (float)CV_PI;
+    const float ut = -ux * ny + uy * nx; // u . t with t = (-ny, nx)
+    const float mu = -(2.f * fk1 + 4.f * fk2 * r2) * g * ut;
+    float a = std::atan2(ny - mu * ux, nx + mu * uy);
+    if (a < 0.f)
+        a += pi;
+    if (a >= pi)
+        a -= pi;
+    return a;
+}
+
+//! Corrects every point and its normal with the division model (k1, k2), with the C library's
+//! atan2: the reference the fast path below is measured against, and what the association uses.
 inline void correctEdges(const CenteredEdges& in, double k1, double k2, CorrectedEdges& out)
 {
     const size_t n = in.size();
     out.resize(n);
     float maxR2 = 0.f;
     const float fk1 = (float)k1, fk2 = (float)k2;
-    const float pi = (float)CV_PI;
     for (size_t i = 0; i < n; ++i)
     {
-        const float ux = in.ux[i], uy = in.uy[i], nx = in.nx[i], ny = in.ny[i];
+        const float ux = in.ux[i], uy = in.uy[i];
         const float r2 = ux * ux + uy * uy;
         const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
         const float hx = ux * g, hy = uy * g;
         out.x[i] = hx;
         out.y[i] = hy;
         maxR2 = std::max(maxR2, hx * hx + hy * hy);
-        const float ut = -ux * ny + uy * nx; // u . t with t = (-ny, nx)
-        const float mu = -(2.f * fk1 + 4.f * fk2 * r2) * g * ut;
-        float a = std::atan2(ny - mu * ux, nx + mu * uy);
-        if (a < 0.f)
-            a += pi;
-        if (a >= pi)
-            a -= pi;
-        out.angle[i] = a;
+        out.angle[i] = correctedOrientation(ux, uy, in.nx[i], in.ny[i], r2, g, fk1, fk2);
     }
     out.maxRadius = std::sqrt(maxR2);
+}
+
+/* atan(t) on |t| <= tan(pi/8) as t + t^3 P(t^2). The coefficients are a minimax fit made for ld
+(Lawson iterations on 4000 Chebyshev nodes); the fit errs by 5e-9 rad and float evaluation by
+2.3e-8, so the folded angle below is within 1e-7 rad of atan2 (under one float ulp of pi): a point
+changes its Hough bin only when it lies within that of a bin boundary. */
+const float kAtanC0 = -0.333327562f, kAtanC1 = 0.199718788f, kAtanC2 = -0.138244525f, kAtanC3 = 0.0790259019f;
+const float kTanPi8 = 0.414213562f;
+
+/** atan2(y, x) folded into [0, pi) (a line's orientation) by a polynomial, for the voting: the
+C library's atan2 costs more than the whole correction of a point. Branch-free, so that the SIMD
+version below computes the same values lane by lane. */
+inline float foldedAtan2Poly(float y, float x)
+{
+    const float pi = (float)CV_PI, halfPi = (float)(CV_PI / 2), quarterPi = (float)(CV_PI / 4);
+    if (y < 0.f) { x = -x; y = -y; }          // the same line: angle + pi
+    const float ax = std::abs(x);
+    const float mn = std::min(ax, y), mx = std::max(ax, y);
+    // atan(mn / mx) in [0, pi/4]; above tan(pi/8), atan(t) = pi/4 + atan((t - 1) / (t + 1)).
+    const bool big = mn > kTanPi8 * mx;
+    const float num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+    const float t = den > 0.f ? num / den : 0.f;
+    const float z = t * t;
+    float a = t + t * z * (kAtanC0 + z * (kAtanC1 + z * (kAtanC2 + z * kAtanC3)));
+    if (big) a = a + quarterPi;
+    if (y > ax) a = halfPi - a;
+    if (x < 0.f) a = pi - a;
+    if (a >= pi) a = a - pi;
+    return a;
+}
+
+#if CV_SIMD128
+inline v_float32x4 foldedAtan2Poly(v_float32x4 y, v_float32x4 x)
+{
+    const v_float32x4 zero = v_setzero_f32();
+    const v_float32x4 pi = v_setall_f32((float)CV_PI), halfPi = v_setall_f32((float)(CV_PI / 2));
+    const v_float32x4 quarterPi = v_setall_f32((float)(CV_PI / 4));
+    const v_float32x4 neg = y < zero;
+    x = v_select(neg, zero - x, x);
+    y = v_select(neg, zero - y, y);
+    const v_float32x4 ax = v_abs(x);
+    const v_float32x4 mn = v_min(ax, y), mx = v_max(ax, y);
+    const v_float32x4 big = mn > v_setall_f32(kTanPi8) * mx;
+    const v_float32x4 num = v_select(big, mn - mx, mn), den = v_select(big, mn + mx, mx);
+    const v_float32x4 t = v_select(den > zero, num / den, zero);
+    const v_float32x4 z = t * t;
+    v_float32x4 poly = v_setall_f32(kAtanC2) + z * v_setall_f32(kAtanC3);
+    poly = v_setall_f32(kAtanC1) + z * poly;
+    poly = v_setall_f32(kAtanC0) + z * poly;
+    v_float32x4 a = t + t * z * poly;
+    a = v_select(big, a + quarterPi, a);
+    a = v_select(y > ax, halfPi - a, a);
+    a = v_select(x < zero, pi - a, a);
+    a = v_select(a >= pi, a - pi, a);
+    return a;
+}
+#endif
+
+/** The voting's correction for a one-parameter model (k2 = 0): the arithmetic of correctEdges for
+the positions (bit for bit), foldedAtan2Poly for the orientation. @p out's arrays are padded with
+@p pad entries past n (position 0, angle far outside [0, pi)) so that vector loops can read whole
+registers at the end. Returns the largest corrected radius. */
+inline float correctEdgesForVoting(const CenteredEdges& in, double k1, size_t pad, CorrectedEdges& out)
+{
+    const size_t n = in.size();
+    out.x.resize(n + pad);
+    out.y.resize(n + pad);
+    out.angle.resize(n + pad);
+    const float fk1 = (float)k1;
+    const float mk = -(2.f * fk1); // -(2 k1 + 4 k2 r^2) with k2 = 0, as correctedOrientation rounds it
+    const float* ux = in.ux.data();
+    const float* uy = in.uy.data();
+    const float* nx = in.nx.data();
+    const float* ny = in.ny.data();
+    float* ox = out.x.data();
+    float* oy = out.y.data();
+    float* oa = out.angle.data();
+    float maxR2 = 0.f;
+    size_t i = 0;
+#if CV_SIMD128
+    const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vmk = v_setall_f32(mk);
+    v_float32x4 vmax = v_setzero_f32();
+    for (; i + 4 <= n; i += 4)
+    {
+        const v_float32x4 x = v_load(ux + i), y = v_load(uy + i), cx = v_load(nx + i), cy = v_load(ny + i);
+        const v_float32x4 r2 = x * x + y * y;
+        const v_float32x4 g = one / (one + vk1 * r2);
+        const v_float32x4 hx = x * g, hy = y * g;
+        v_store(ox + i, hx);
+        v_store(oy + i, hy);
+        vmax = v_max(vmax, hx * hx + hy * hy);
+        const v_float32x4 ut = cx * y - cy * x; // -ux ny + uy nx, the same two roundings
+        const v_float32x4 mu = vmk * g * ut;
+        v_store(oa + i, foldedAtan2Poly(cy - mu * x, cx + mu * y));
+    }
+    maxR2 = v_reduce_max(vmax);
+#endif
+    for (; i < n; ++i)
+    {
+        const float x = ux[i], y = uy[i];
+        const float r2 = x * x + y * y;
+        const float g = 1.f / (1.f + fk1 * r2);
+        const float hx = x * g, hy = y * g;
+        ox[i] = hx;
+        oy[i] = hy;
+        maxR2 = std::max(maxR2, hx * hx + hy * hy);
+        const float ut = -x * ny[i] + y * nx[i];
+        const float mu = mk * g * ut;
+        oa[i] = foldedAtan2Poly(ny[i] - mu * x, nx[i] + mu * y);
+    }
+    for (size_t k = n; k < n + pad; ++k)
+    {
+        ox[k] = oy[k] = 0.f;
+        oa[k] = 1e6f;
+    }
+    return std::sqrt(maxR2);
 }
 
 //! Difference of two line orientations in [0, pi), modulo pi, in [0, pi/2].
 inline double orientationDistance(double a, double b)
 {
     double d = std::abs(a - b);
-    d = std::fmod(d, CV_PI);
+    // fmod(d, pi) for d in [0, 2 pi): d - pi is exact there (Sterbenz), and fmod is exact too.
+    // Float angles folded below (float)pi can exceed CV_PI by a few 1e-8, hence the test.
+    if (d >= CV_PI)
+        d = d < 2 * CV_PI ? d - CV_PI : std::fmod(d, CV_PI);
     return std::min(d, CV_PI - d);
 }
 

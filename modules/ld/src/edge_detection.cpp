@@ -1,5 +1,6 @@
 // Stage 1 of the method (§2 of the paper): Canny edge points with their orientation.
 #include "precomp.hpp"
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace cv {
 namespace ld {
@@ -40,25 +41,57 @@ Mat toGrayFloat(InputArray image, const char* argName)
 
 namespace {
 
-/** Value below which a fraction q of the samples fall, from a fine histogram. The histogram is
-O(N) where sorting is O(N log N); its resolution (max/65536) is far below any meaningful change of
-a Canny threshold. */
-float percentile(const Mat& norm, double q, float maxValue)
+const int kHistogramBins = 65536;
+
+/** Fine histogram of the gradient norm for the percentiles: bin cvRound(v * scale). O(N) where
+sorting is O(N log N); its resolution (max/65536) is far below any meaningful change of a Canny
+threshold. One histogram serves both thresholds; stripes of rows count in parallel into their
+own histograms, summed at the end (integer counts: the same histogram whatever the split). */
+std::vector<int> normHistogram(const Mat& norm, float scale)
 {
-    if (maxValue <= 0.f)
-        return 0.f;
-    const int bins = 65536;
-    std::vector<int> hist(bins, 0);
-    const float scale = (bins - 1) / maxValue;
-    for (int y = 0; y < norm.rows; ++y)
-    {
-        const float* row = norm.ptr<float>(y);
-        for (int x = 0; x < norm.cols; ++x)
-            ++hist[cvRound(row[x] * scale)];
-    }
-    const double target = q * (double)norm.total();
+    const int stripes = std::max(1, std::min(getNumThreads(), norm.rows / 64));
+    std::vector<std::vector<int>> partial(stripes);
+    parallel_for_(Range(0, stripes), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            std::vector<int>& hist = partial[t];
+            hist.assign(kHistogramBins, 0);
+            const int y0 = (int)((int64)norm.rows * t / stripes), y1 = (int)((int64)norm.rows * (t + 1) / stripes);
+            alignas(16) int idx[4];
+            for (int y = y0; y < y1; ++y)
+            {
+                const float* row = norm.ptr<float>(y);
+                int x = 0;
+#if CV_SIMD128
+                const v_float32x4 vscale = v_setall_f32(scale);
+                for (; x + 4 <= norm.cols; x += 4)
+                {
+                    // cvtps2dq rounds as cvRound's cvtss2si does (to nearest even).
+                    v_store_aligned(idx, v_round(v_load(row + x) * vscale));
+                    ++hist[idx[0]];
+                    ++hist[idx[1]];
+                    ++hist[idx[2]];
+                    ++hist[idx[3]];
+                }
+#endif
+                for (; x < norm.cols; ++x)
+                    ++hist[cvRound(row[x] * scale)];
+            }
+        }
+    }, (double)stripes);
+    std::vector<int> hist = std::move(partial[0]);
+    for (int t = 1; t < stripes; ++t)
+        for (int b = 0; b < kHistogramBins; ++b)
+            hist[b] += partial[t][b];
+    return hist;
+}
+
+//! Value below which a fraction q of the samples fall, from the histogram of normHistogram.
+float percentile(const std::vector<int>& hist, size_t total, double q, float scale, float maxValue)
+{
+    const double target = q * (double)total;
     double cumulative = 0.0;
-    for (int b = 0; b < bins; ++b)
+    for (int b = 0; b < kHistogramBins; ++b)
     {
         if (cumulative + hist[b] >= target)
         {
@@ -83,6 +116,40 @@ inline float sampleBilinear(const Mat& img, float x, float y)
     return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
 }
 
+#if CV_SIMD128
+/** sampleBilinear at four points, with the same float operations in the same order, so the same
+values (the clamps see the same operands; max(-0, 0) may give +0 where std::max gives -0, which
+no later operation distinguishes). @p img must be continuous. */
+inline v_float32x4 sampleBilinear4(const Mat& img, v_float32x4 x, v_float32x4 y)
+{
+    const v_float32x4 zero = v_setzero_f32(), one = v_setall_f32(1.f);
+    x = v_min(v_max(x, zero), v_setall_f32(img.cols - 1.f));
+    y = v_min(v_max(y, zero), v_setall_f32(img.rows - 1.f));
+    const v_int32x4 x0 = v_min(v_trunc(x), v_setall_s32(img.cols - 2));
+    const v_int32x4 y0 = v_min(v_trunc(y), v_setall_s32(img.rows - 2));
+    const v_float32x4 fx = x - v_cvt_f32(x0), fy = y - v_cvt_f32(y0);
+    const int stride = (int)(img.step1());
+    alignas(16) int i0[4], i1[4];
+    const v_int32x4 base = y0 * v_setall_s32(stride) + x0;
+    v_store_aligned(i0, base);
+    v_store_aligned(i1, base + v_setall_s32(stride));
+    const float* p = img.ptr<float>();
+    const v_float32x4 a(p[i0[0]], p[i0[1]], p[i0[2]], p[i0[3]]);
+    const v_float32x4 b(p[i0[0] + 1], p[i0[1] + 1], p[i0[2] + 1], p[i0[3] + 1]);
+    const v_float32x4 c(p[i1[0]], p[i1[1]], p[i1[2]], p[i1[3]]);
+    const v_float32x4 d(p[i1[0] + 1], p[i1[1] + 1], p[i1[2] + 1], p[i1[3] + 1]);
+    return (one - fy) * ((one - fx) * a + fx * b) + fy * ((one - fx) * c + fx * d);
+}
+#endif
+
+//! Sub-pixel position of the peak of the gradient norm along the gradient, from the norms one
+//! pixel behind, at and one pixel ahead: the vertex of the parabola through them, in [-0.5, 0.5].
+inline float parabolaVertex(float behind, float m, float ahead)
+{
+    const float curvature = behind - 2.f * m + ahead;
+    return curvature < 0.f ? std::min(0.5f, std::max(-0.5f, 0.5f * (behind - ahead) / curvature)) : 0.f;
+}
+
 enum : uchar { NOT_EDGE = 0, CANDIDATE = 1, EDGE = 2 };
 
 } // namespace
@@ -103,6 +170,7 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     Mat smooth;
     const int radius = std::max(1, (int)std::ceil(3.0 * sigma));
     GaussianBlur(gray, smooth, Size(2 * radius + 1, 2 * radius + 1), sigma, sigma, BORDER_REFLECT);
+    gray.release();
 
     // The masks of §2 are separable: 0.5 * [a b a]^T x [-1 0 1] with a = (2 - sqrt 2)/2,
     // b = sqrt 2 - 1; their gradient norm is invariant under 45-degree rotations.
@@ -112,57 +180,100 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     Mat gx, gy;
     sepFilter2D(smooth, gx, CV_32F, difference, smoothing, Point(-1, -1), 0, BORDER_REFLECT);
     sepFilter2D(smooth, gy, CV_32F, smoothing, difference, Point(-1, -1), 0, BORDER_REFLECT);
+    smooth.release();
     Mat norm;
     magnitude(gx, gy, norm);
+    CV_Assert(norm.isContinuous());
     double maxNorm = 0;
     minMaxLoc(norm, nullptr, &maxNorm);
 
-    const float high = percentile(norm, highPercentile, (float)maxNorm);
-    const float low = percentile(norm, lowPercentile, (float)maxNorm);
+    float high = 0.f, low = 0.f;
+    if (maxNorm > 0)
+    {
+        const float scale = (kHistogramBins - 1) / (float)maxNorm;
+        const std::vector<int> hist = normHistogram(norm, scale);
+        high = percentile(hist, norm.total(), highPercentile, scale, (float)maxNorm);
+        low = percentile(hist, norm.total(), lowPercentile, scale, (float)maxNorm);
+    }
 
     // Non-maximum suppression along the gradient, with the two neighbours interpolated at one
     // pixel distance (finer than the usual 4-sector quantisation). The > / >= pair keeps exactly
-    // one pixel on a two-pixel plateau.
-    const int w = gray.cols, h = gray.rows;
+    // one pixel on a two-pixel plateau. The strong pixels found seed the hysteresis, in stripes
+    // of rows so that no pass over the whole image is needed to find them.
+    const int w = norm.cols, h = norm.rows;
     Mat state(h, w, CV_8U, Scalar(NOT_EDGE));
-    Mat offset(h, w, CV_32F, Scalar(0));
-    parallel_for_(Range(1, h - 1), [&](const Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y)
+    const int stripes = std::max(1, std::min(getNumThreads() * 4, (h - 2) / 16));
+    std::vector<std::vector<Point>> seeds(stripes);
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        for (int t = range.start; t < range.end; ++t)
         {
-            const float* n = norm.ptr<float>(y);
-            const float* dx = gx.ptr<float>(y);
-            const float* dy = gy.ptr<float>(y);
-            uchar* s = state.ptr<uchar>(y);
-            float* o = offset.ptr<float>(y);
-            for (int x = 1; x < w - 1; ++x)
+            const int y0 = 1 + (int)((int64)(h - 2) * t / stripes), y1 = 1 + (int)((int64)(h - 2) * (t + 1) / stripes);
+            std::vector<Point>& strong = seeds[t];
+            for (int y = y0; y < y1; ++y)
             {
-                const float m = n[x];
-                if (m <= low || m <= 0.f)
-                    continue;
-                const float ux = dx[x] / m, uy = dy[x] / m;
-                const float ahead = sampleBilinear(norm, x + ux, y + uy);
-                const float behind = sampleBilinear(norm, x - ux, y - uy);
-                if (m > ahead && m >= behind)
+                const float* n = norm.ptr<float>(y);
+                const float* dx = gx.ptr<float>(y);
+                const float* dy = gy.ptr<float>(y);
+                uchar* s = state.ptr<uchar>(y);
+                auto classify = [&](int x, float m, float ahead, float behind) {
+                    if (m > ahead && m >= behind)
+                    {
+                        s[x] = m > high ? EDGE : CANDIDATE;
+                        if (s[x] == EDGE)
+                            strong.emplace_back(x, y);
+                    }
+                };
+                int x = 1;
+#if CV_SIMD128
+                // Most pixels are below the low threshold: four are tested at once, and the
+                // bilinear samples are taken only when one of them passes.
+                const v_float32x4 vlow = v_setall_f32(low), zero = v_setzero_f32();
+                const v_float32x4 vy = v_setall_f32((float)y);
+                const v_float32x4 lane(0.f, 1.f, 2.f, 3.f);
+                alignas(16) float ahead[4], behind[4];
+                for (; x + 4 <= w - 1; x += 4)
                 {
-                    s[x] = m > high ? EDGE : CANDIDATE;
-                    // Vertex of the parabola through (behind, m, ahead): where the gradient
-                    // norm peaks between the pixels, along the gradient.
-                    const float curvature = behind - 2.f * m + ahead;
-                    o[x] = curvature < 0.f ? std::min(0.5f, std::max(-0.5f, 0.5f * (behind - ahead) / curvature)) : 0.f;
+                    const v_float32x4 m = v_load(n + x);
+                    const v_float32x4 pass = (m > vlow) & (m > zero);
+                    if (!v_check_any(pass))
+                        continue;
+                    const v_float32x4 ux = v_load(dx + x) / m, uy = v_load(dy + x) / m;
+                    const v_float32x4 vx = v_setall_f32((float)x) + lane;
+                    v_store_aligned(ahead, sampleBilinear4(norm, vx + ux, vy + uy));
+                    v_store_aligned(behind, sampleBilinear4(norm, vx - ux, vy - uy));
+                    int bits = v_signmask(pass);
+                    while (bits)
+                    {
+                        const int j = trailingZeros32((unsigned)bits);
+                        bits &= bits - 1;
+                        classify(x + j, n[x + j], ahead[j], behind[j]);
+                    }
+                }
+#endif
+                for (; x < w - 1; ++x)
+                {
+                    const float m = n[x];
+                    if (m <= low || m <= 0.f)
+                        continue;
+                    const float ux = dx[x] / m, uy = dy[x] / m;
+                    classify(x, m, sampleBilinear(norm, x + ux, y + uy), sampleBilinear(norm, x - ux, y - uy));
                 }
             }
         }
-    });
+    }, (double)stripes);
 
     // Hysteresis: grow from the strong pixels through 8-connected candidates (an explicit stack
-    // instead of the paper's recursion, which can overflow the call stack on large images).
+    // instead of the paper's recursion, which can overflow the call stack on large images). The
+    // order of the growth does not change which pixels it reaches.
     std::vector<Point> stack;
-    for (int y = 1; y < h - 1; ++y)
+    size_t seedCount = 0;
+    for (const std::vector<Point>& v : seeds)
+        seedCount += v.size();
+    stack.reserve(seedCount);
+    for (std::vector<Point>& v : seeds)
     {
-        const uchar* s = state.ptr<uchar>(y);
-        for (int x = 1; x < w - 1; ++x)
-            if (s[x] == EDGE)
-                stack.emplace_back(x, y);
+        stack.insert(stack.end(), v.begin(), v.end());
+        std::vector<Point>().swap(v);
     }
     while (!stack.empty())
     {
@@ -180,24 +291,66 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
         }
     }
 
+    // The edge pixels in raster order, in stripes that are concatenated in order. The sub-pixel
+    // shift is recomputed here for the few edge pixels rather than stored for every candidate.
+    std::vector<std::vector<Point2f>> stripePts(stripes);
+    std::vector<std::vector<float>> stripeAngles(stripes);
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        for (int t = range.start; t < range.end; ++t)
+        {
+            const int y0 = 1 + (int)((int64)(h - 2) * t / stripes), y1 = 1 + (int)((int64)(h - 2) * (t + 1) / stripes);
+            std::vector<Point2f>& pts = stripePts[t];
+            std::vector<float>& angles = stripeAngles[t];
+            for (int y = y0; y < y1; ++y)
+            {
+                const uchar* s = state.ptr<uchar>(y);
+                const float* dx = gx.ptr<float>(y);
+                const float* dy = gy.ptr<float>(y);
+                const float* n = norm.ptr<float>(y);
+                auto emit = [&](int x) {
+                    float shift = 0.f;
+                    if (subpixel)
+                    {
+                        const float m = n[x];
+                        const float ux = dx[x] / m, uy = dy[x] / m;
+                        const float ahead = sampleBilinear(norm, x + ux, y + uy);
+                        const float behind = sampleBilinear(norm, x - ux, y - uy);
+                        shift = parabolaVertex(behind, m, ahead) / m;
+                    }
+                    pts.emplace_back(x + shift * dx[x], y + shift * dy[x]);
+                    angles.push_back(std::atan2(dy[x], dx[x]));
+                };
+                int x = 1;
+#if CV_SIMD128
+                const v_uint8x16 edge = v_setall_u8(EDGE);
+                for (; x + 16 <= w - 1; x += 16)
+                {
+                    int bits = v_signmask(v_load(s + x) == edge);
+                    while (bits)
+                    {
+                        const int j = trailingZeros32((unsigned)bits);
+                        bits &= bits - 1;
+                        emit(x + j);
+                    }
+                }
+#endif
+                for (; x < w - 1; ++x)
+                    if (s[x] == EDGE)
+                        emit(x);
+            }
+        }
+    }, (double)stripes);
     std::vector<Point2f> pts;
     std::vector<float> angles;
-    pts.reserve(w * h / 16);
-    angles.reserve(w * h / 16);
-    for (int y = 1; y < h - 1; ++y)
+    size_t total = 0;
+    for (const std::vector<Point2f>& v : stripePts)
+        total += v.size();
+    pts.reserve(total);
+    angles.reserve(total);
+    for (int t = 0; t < stripes; ++t)
     {
-        const uchar* s = state.ptr<uchar>(y);
-        const float* dx = gx.ptr<float>(y);
-        const float* dy = gy.ptr<float>(y);
-        const float* n = norm.ptr<float>(y);
-        const float* o = offset.ptr<float>(y);
-        for (int x = 1; x < w - 1; ++x)
-            if (s[x] == EDGE)
-            {
-                const float shift = subpixel ? o[x] / n[x] : 0.f;
-                pts.emplace_back(x + shift * dx[x], y + shift * dy[x]);
-                angles.push_back(std::atan2(dy[x], dx[x]));
-            }
+        pts.insert(pts.end(), stripePts[t].begin(), stripePts[t].end());
+        angles.insert(angles.end(), stripeAngles[t].begin(), stripeAngles[t].end());
     }
     Mat(pts).copyTo(points);
     Mat(angles).copyTo(orientations);

@@ -5,97 +5,260 @@ namespace cv {
 namespace ld {
 namespace detail {
 
-HoughAccumulator::HoughAccumulator(double angleStepDeg, double distanceStep, double maxAngleDeg)
-    : angleStep_(angleStepDeg * CV_PI / 180.0), distanceStep_(distanceStep), maxAngle_(maxAngleDeg * CV_PI / 180.0)
+namespace {
+//! Entries past the last point in the sorted arrays, so that vector loops read whole registers.
+const size_t kPad = 8;
+}
+
+HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double maxAngleDeg)
+    : angleStep(angleStepDeg * CV_PI / 180.0), distanceStep(distanceStep_), maxAngle(maxAngleDeg * CV_PI / 180.0)
 {
-    rows_ = std::max(1, (int)std::lround(180.0 / angleStepDeg));
+    rows = std::max(1, (int)std::lround(180.0 / angleStepDeg));
     // Re-derive the step so the rows tile [0, pi) exactly and the wrap to row 0 is seamless.
-    angleStep_ = CV_PI / rows_;
-    bandBins_ = (int)std::ceil(maxAngle_ / angleStep_) + 1;
-    cosTable_.resize(rows_);
-    sinTable_.resize(rows_);
-    for (int r = 0; r < rows_; ++r)
+    angleStep = CV_PI / rows;
+    bandBins = (int)std::ceil(maxAngle / angleStep) + 1;
+    cosTable.resize(rows);
+    sinTable.resize(rows);
+    for (int r = 0; r < rows; ++r)
     {
-        cosTable_[r] = (float)std::cos(r * angleStep_);
-        sinTable_[r] = (float)std::sin(r * angleStep_);
+        cosTable[r] = (float)std::cos(r * angleStep);
+        sinTable[r] = (float)std::sin(r * angleStep);
     }
 }
 
-void HoughAccumulator::sortByAngle(const CorrectedEdges& edges)
+HoughAccumulator::HoughAccumulator(const HoughGeometry& geometry) : g_(geometry) {}
+
+void HoughAccumulator::sortByAngle(size_t n)
 {
-    const size_t n = edges.size();
-    std::vector<int> bin(n);
-    binStart_.assign(rows_ + 1, 0);
+    const int rows = g_.rows;
+    const double step = g_.angleStep;
+    bin_.resize(n);
+    binStart_.assign(rows + 1, 0);
+    const float* angle = corrected_.angle.data();
     for (size_t i = 0; i < n; ++i)
     {
-        int b = (int)(edges.angle[i] / angleStep_ + 0.5);
-        if (b >= rows_)
-            b -= rows_;
-        bin[i] = b;
+        int b = (int)(angle[i] / step + 0.5);
+        if (b >= rows)
+            b -= rows;
+        bin_[i] = b;
         ++binStart_[b + 1];
     }
-    for (int b = 0; b < rows_; ++b)
+    for (int b = 0; b < rows; ++b)
         binStart_[b + 1] += binStart_[b];
-    sx_.resize(n);
-    sy_.resize(n);
-    sangle_.resize(n);
-    std::vector<int> fill(binStart_.begin(), binStart_.end() - 1);
+    sx_.resize(n + kPad);
+    sy_.resize(n + kPad);
+    sangle_.resize(n + kPad);
+    fill_.assign(binStart_.begin(), binStart_.end() - 1);
     for (size_t i = 0; i < n; ++i)
     {
-        const int k = fill[bin[i]]++;
-        sx_[k] = edges.x[i];
-        sy_[k] = edges.y[i];
-        sangle_[k] = edges.angle[i];
+        const int k = fill_[bin_[i]]++;
+        sx_[k] = corrected_.x[i];
+        sy_[k] = corrected_.y[i];
+        sangle_[k] = angle[i];
     }
+    for (size_t k = n; k < n + kPad; ++k)
+    {
+        sx_[k] = sy_[k] = 0.f;
+        sangle_[k] = 1e6f;
+    }
+}
+
+/* The votes of the sorted points [begin, end) for the row of angle beta. Vector and scalar paths
+do the same float operations in the same order as Algorithm 1 (no fused multiply-add), and the
+votes land in the plane in point order, so the plane is the same bit for bit whichever path runs.
+
+The five additions of a point stay scalar: merged into a 4-wide load/add/store at an arbitrary
+cell they overlap the previous point's store without matching it, which stalls store-to-load
+forwarding (measured: a third of the voting time). Writing the cells and weights of a whole range
+first and adding them in a second loop measured 7% slower than this. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
+void HoughAccumulator::voteRange(int begin, int end, float c, float s, float beta, float* plane, int& loOut,
+                                 int& hiOut) const
+{
+    int lo = loOut, hi = hiOut;
+    const float maxAngle = (float)g_.maxAngle + 1e-6f;
+    const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
+    const float invStep = (float)(1.0 / g_.distanceStep);
+    const float step = (float)g_.distanceStep;
+    const float offset = (float)halfCells_;
+    const float* sx = sx_.data();
+    const float* sy = sy_.data();
+    const float* sa = sangle_.data();
+    int k = begin;
+#if CV_SIMD128
+    const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vbeta = v_setall_f32(beta);
+    const v_float32x4 vmaxAngle = v_setall_f32(maxAngle), vhalfPi = v_setall_f32(halfPi), vpi = v_setall_f32(pi);
+    const v_float32x4 vinvStep = v_setall_f32(invStep), vstep = v_setall_f32(step), voffset = v_setall_f32(offset);
+    const v_float32x4 one = v_setall_f32(1.f), two = v_setall_f32(2.f), zero = v_setzero_f32();
+    const v_int32x4 lane(0, 1, 2, 3);
+    alignas(16) int d0s[4];
+    alignas(16) float w[5][4];
+    v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
+    // Away from the ends of [0, pi) no angle difference of the band exceeds pi/2, and the
+    // wrapping of the scalar path is the identity: skipped, the result is the same.
+    const bool wraps = beta - (float)((g_.bandBins + 1) * g_.angleStep) < 0.f ||
+                       beta + (float)((g_.bandBins + 1) * g_.angleStep) > pi;
+    for (; k < end; k += 4)
+    {
+        v_float32x4 diff = v_load(sa + k) - vbeta;
+        if (wraps)
+        {
+            diff = v_select(diff > vhalfPi, diff - vpi, diff);
+            diff = v_select(diff < zero - vhalfPi, diff + vpi, diff);
+        }
+        v_float32x4 inside = v_abs(diff) <= vmaxAngle;
+        if (k + 4 > end)
+            inside = inside & v_reinterpret_as_f32(v_setall_s32(end - k) > lane);
+        int bits = v_signmask(inside);
+        if (!bits)
+            continue;
+        const v_float32x4 cellPos = (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+        const v_int32x4 d0 = v_floor(cellPos);
+        const v_float32x4 frac = cellPos - v_cvt_f32(d0);
+        const v_int32x4 in = v_reinterpret_as_s32(inside);
+        vlo = v_min(vlo, v_select(in, d0, vlo));
+        vhi = v_max(vhi, v_select(in, d0, vhi));
+        v_store_aligned(d0s, d0);
+        v_store_aligned(w[0], one / (one + (two + frac) * vstep));
+        v_store_aligned(w[1], one / (one + (one + frac) * vstep));
+        v_store_aligned(w[2], one / (one + frac * vstep));
+        v_store_aligned(w[3], one / (one + (one - frac) * vstep));
+        v_store_aligned(w[4], one / (one + (two - frac) * vstep));
+        auto add = [&](int j) {
+            float* cell = plane + d0s[j];
+            cell[-2] += w[0][j];
+            cell[-1] += w[1][j];
+            cell[0] += w[2][j];
+            cell[1] += w[3][j];
+            cell[2] += w[4][j];
+        };
+        if (bits == 15)
+        {   // the common case, without the bit scan
+            add(0);
+            add(1);
+            add(2);
+            add(3);
+            continue;
+        }
+        do
+        {
+            add(trailingZeros32((unsigned)bits));
+            bits &= bits - 1;
+        } while (bits);
+    }
+    lo = v_reduce_min(vlo) - 2;
+    hi = v_reduce_max(vhi) + 2;
+#endif
+    for (; k < end; ++k)
+    {
+        float diff = sa[k] - beta;
+        if (diff > halfPi) diff -= pi;
+        if (diff < -halfPi) diff += pi;
+        if (std::abs(diff) > maxAngle)
+            continue;
+        // Line cos(beta) x + sin(beta) y + d = 0 through the point: d = -(c x + s y).
+        const float cellPos = -(c * sx[k] + s * sy[k]) * invStep + offset;
+        const int d0 = (int)std::floor(cellPos);
+        const float frac = cellPos - d0;
+        // Algorithm 1 votes for the cells floor(d) - 2 ... floor(d) + 2 with weight
+        // 1 / (1 + distance from the point to the cell's line).
+        float* cell = plane + d0;
+        cell[-2] += 1.f / (1.f + (2.f + frac) * step);
+        cell[-1] += 1.f / (1.f + (1.f + frac) * step);
+        cell[0] += 1.f / (1.f + frac * step);
+        cell[1] += 1.f / (1.f + (1.f - frac) * step);
+        cell[2] += 1.f / (1.f + (2.f - frac) * step);
+        lo = std::min(lo, d0 - 2);
+        hi = std::max(hi, d0 + 2);
+    }
+    loOut = lo;
+    hiOut = hi;
 }
 
 void HoughAccumulator::voteRow(int row, float* plane, int& lo, int& hi) const
 {
-    const float c = cosTable_[row], s = sinTable_[row];
-    const float beta = (float)(row * angleStep_);
-    const float maxAngle = (float)maxAngle_ + 1e-6f;
-    const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
-    const float invStep = (float)(1.0 / distanceStep_);
-    const float step = (float)distanceStep_;
-    const float offset = (float)halfCells_;
-    for (int db = -bandBins_; db <= bandBins_; ++db)
+    const float c = g_.cosTable[row], s = g_.sinTable[row];
+    const float beta = (float)(row * g_.angleStep);
+    // The bins row - bandBins ... row + bandBins in that order, wrapped: at most three runs of
+    // consecutive bins, each a contiguous range of the sorted points.
+    const int rows = g_.rows, band = g_.bandBins;
+    int db = -band;
+    while (db <= band)
     {
-        int b = row + db;
-        if (b < 0) b += rows_;
-        if (b >= rows_) b -= rows_;
-        for (int k = binStart_[b], end = binStart_[b + 1]; k < end; ++k)
-        {
-            float diff = sangle_[k] - beta;
-            if (diff > halfPi) diff -= pi;
-            if (diff < -halfPi) diff += pi;
-            if (std::abs(diff) > maxAngle)
-                continue;
-            // Line cos(beta) x + sin(beta) y + d = 0 through the point: d = -(c x + s y).
-            const float cellPos = -(c * sx_[k] + s * sy_[k]) * invStep + offset;
-            const int d0 = (int)std::floor(cellPos);
-            const float frac = cellPos - d0;
-            // Algorithm 1 votes for the cells floor(d) - 2 ... floor(d) + 2 with weight
-            // 1 / (1 + distance from the point to the cell's line).
-            float* cell = plane + d0;
-            cell[-2] += 1.f / (1.f + (2.f + frac) * step);
-            cell[-1] += 1.f / (1.f + (1.f + frac) * step);
-            cell[0] += 1.f / (1.f + frac * step);
-            cell[1] += 1.f / (1.f + (1.f - frac) * step);
-            cell[2] += 1.f / (1.f + (2.f - frac) * step);
-            lo = std::min(lo, d0 - 2);
-            hi = std::max(hi, d0 + 2);
-        }
+        int b = (row + db) % rows;
+        if (b < 0)
+            b += rows;
+        const int len = std::min(band - db + 1, rows - b);
+        voteRange(binStart_[b], binStart_[b + len], c, s, beta, plane, lo, hi);
+        db += len;
     }
 }
 
-void HoughAccumulator::collectPeaks(int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
-                                    bool nextFlipped, int lo, int hi)
+namespace {
+
+//! The order of the greedy selection: more votes first, ties by row then cell (a total order, so
+//! the selection does not depend on the order the peaks were found in).
+inline bool stronger(const HoughPeak& a, const HoughPeak& b)
+{
+    if (a.votes != b.votes) return a.votes > b.votes;
+    if (a.row != b.row) return a.row < b.row;
+    return a.cell < b.cell;
+}
+
+} // namespace
+
+void HoughAccumulator::addPeak(Worker& w, float v, int row, int cell)
+{
+    w.peaks.push_back(HoughPeak{ v, row, cell });
+    if (w.peaks.size() < 2 * w.keep)
+        return;
+    // Keep the keep strongest and every peak tied with the weakest of them; from now on only
+    // peaks at least that strong are collected (see vote()).
+    std::nth_element(w.peaks.begin(), w.peaks.begin() + (w.keep - 1), w.peaks.end(), stronger);
+    w.threshold = w.peaks[w.keep - 1].votes;
+    const float t = w.threshold;
+    w.peaks.erase(std::remove_if(w.peaks.begin(), w.peaks.end(), [t](const HoughPeak& q) { return q.votes < t; }),
+                  w.peaks.end());
+    w.pruned = true;
+}
+
+void HoughAccumulator::collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur,
+                                    const float* next, bool nextFlipped, int lo, int hi) const
 {
     const int last = cells_ - 1;
-    for (int i = std::max(lo, 1); i <= std::min(hi, last - 1); ++i)
+    const int first = std::max(lo, 1), stop = std::min(hi, last - 1);
+    int i = first;
+#if CV_SIMD128
+    // Once the threshold has risen (a few rows into the plane), a row is mostly one compare per
+    // four cells. The full 3x3 test has no early exit: a branch on the row test alone would be
+    // taken at random (one cell in ten is a maximum along the row) and mispredict.
+    if (!prevFlipped && !nextFlipped)
+    {
+        const v_float32x4 zero = v_setzero_f32();
+        for (; i + 3 <= stop; i += 4)
+        {
+            const v_float32x4 v = v_load(cur + i);
+            if (!v_check_any((v > zero) & (v >= v_setall_f32(w.threshold))))
+                continue;
+            const v_float32x4 around =
+                v_max(v_max(v_max(v_load(prev + i - 1), v_load(prev + i)), v_max(v_load(prev + i + 1), v_load(cur + i - 1))),
+                      v_max(v_max(v_load(next + i - 1), v_load(next + i)), v_max(v_load(next + i + 1), v_load(cur + i + 1))));
+            int bits = v_signmask((v >= around) & (v > zero) & (v >= v_setall_f32(w.threshold)));
+            while (bits)
+            {
+                const int j = trailingZeros32((unsigned)bits);
+                bits &= bits - 1;
+                addPeak(w, cur[i + j], row, i + j);
+            }
+        }
+    }
+#endif
+    for (; i <= stop; ++i)
     {
         const float v = cur[i];
-        if (v <= 0.f || v < cur[i - 1] || v < cur[i + 1])
+        if (v <= 0.f || v < w.threshold || v < cur[i - 1] || v < cur[i + 1])
             continue;
         const int ip = prevFlipped ? last - i : i;
         if (v < prev[ip - 1] || v < prev[ip] || v < prev[ip + 1])
@@ -103,26 +266,22 @@ void HoughAccumulator::collectPeaks(int row, const float* prev, bool prevFlipped
         const int in = nextFlipped ? last - i : i;
         if (v < next[in - 1] || v < next[in] || v < next[in + 1])
             continue;
-        peaks_.push_back(HoughPeak{ v, row, i });
+        addPeak(w, v, row, i);
     }
 }
 
 std::vector<HoughPeak> HoughAccumulator::selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep)
 {
-    auto stronger = [](const HoughPeak& a, const HoughPeak& b) {
-        if (a.votes != b.votes) return a.votes > b.votes;
-        if (a.row != b.row) return a.row < b.row;
-        return a.cell < b.cell;
-    };
-    const double sepRows = minAngleSepDeg * CV_PI / 180.0 / angleStep_ - 1e-9;
-    const double sepCells = minDistanceSep / distanceStep_ - 1e-9;
+    const int rows = g_.rows;
+    const double sepRows = minAngleSepDeg * CV_PI / 180.0 / g_.angleStep - 1e-9;
+    const double sepCells = minDistanceSep / g_.distanceStep - 1e-9;
     const int last = cells_ - 1;
     auto separated = [&](const HoughPeak& a, const HoughPeak& b) {
         int drow = std::abs(a.row - b.row);
         int dcell;
-        if (2 * drow > rows_)
+        if (2 * drow > rows)
         {   // across the wrap: (alpha + pi, d) is (alpha, -d)
-            drow = rows_ - drow;
+            drow = rows - drow;
             dcell = std::abs(a.cell - (last - b.cell));
         }
         else
@@ -155,46 +314,107 @@ std::vector<HoughPeak> HoughAccumulator::selectLines(int maxLines, double minAng
     return chosen;
 }
 
-double HoughAccumulator::vote(const CorrectedEdges& edges, int maxLines, double minAngleSepDeg, double minDistanceSep,
-                              std::vector<HoughPeak>& lines)
+/* Rows firstRow .. endRow - 1 with a rolling window of three rows: the voted sequence is
+firstRow - 1, firstRow, ..., endRow, wrapped, so that each row of the block sees both neighbours
+(row -1 is the last row and row `rows` is row 0, each with its distance axis reversed). A block
+votes two rows more than it owns: 2 / (rows / blocks) extra work. */
+void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
 {
-    lines.clear();
-    peaks_.clear();
-    if (edges.size() == 0)
-        return 0.0;
-    sortByAngle(edges);
-    halfCells_ = (int)std::ceil(edges.maxRadius / distanceStep_) + 4;
-    cells_ = 2 * halfCells_ + 1;
-
-    // Rolling window of three rows. The sequence of voted rows is last, 0, 1, ..., last, 0 so that
-    // rows 0 and last see their wrapped neighbours; voting two rows twice costs 2 / rows extra.
-    std::vector<float> storage(3 * (size_t)cells_, 0.f);
-    float* buf[3] = { storage.data(), storage.data() + cells_, storage.data() + 2 * cells_ };
-    int lo[3], hi[3];
+    w.peaks.clear();
+    w.threshold = 0.f;
+    w.pruned = false;
+    if (w.rowStorage.size() < 3 * (size_t)cells_)
+        w.rowStorage.resize(3 * (size_t)cells_, 0.f);
+    float* buf[3] = { w.rowStorage.data(), w.rowStorage.data() + cells_, w.rowStorage.data() + 2 * cells_ };
+    int lo[3] = { cells_, cells_, cells_ }, hi[3] = { -1, -1, -1 };
     auto voteInto = [&](int slot, int row) {
         lo[slot] = cells_;
         hi[slot] = -1;
         voteRow(row, buf[slot], lo[slot], hi[slot]);
     };
+    // The rows stay zero between votes: each is cleared over the cells it touched.
     auto clearSlot = [&](int slot) {
         if (hi[slot] >= lo[slot])
             std::fill(buf[slot] + lo[slot], buf[slot] + hi[slot] + 1, 0.f);
+        lo[slot] = cells_;
+        hi[slot] = -1;
     };
-    const int last = rows_ - 1;
-    voteInto(0, last);          // row -1
-    voteInto(1, 0);             // row 0
-    for (int row = 0; row <= last; ++row)
+    const int rows = g_.rows;
+    const int last = rows - 1;
+    voteInto(0, firstRow == 0 ? last : firstRow - 1);
+    voteInto(1, firstRow);
+    for (int row = firstRow; row < endRow; ++row)
     {
-        const int prevSlot = (row + 0) % 3, curSlot = (row + 1) % 3, nextSlot = (row + 2) % 3;
+        const int k = row - firstRow;
+        const int prevSlot = k % 3, curSlot = (k + 1) % 3, nextSlot = (k + 2) % 3;
         const bool wrapNext = row == last;
         voteInto(nextSlot, wrapNext ? 0 : row + 1);
-        if (rows_ == 1)
-            collectPeaks(row, buf[curSlot], false, buf[curSlot], buf[curSlot], false, lo[curSlot], hi[curSlot]);
+        if (rows == 1)
+            collectPeaks(w, row, buf[curSlot], false, buf[curSlot], buf[curSlot], false, lo[curSlot], hi[curSlot]);
         else
-            collectPeaks(row, buf[prevSlot], row == 0, buf[curSlot], buf[nextSlot], wrapNext, lo[curSlot], hi[curSlot]);
+            collectPeaks(w, row, buf[prevSlot], row == 0, buf[curSlot], buf[nextSlot], wrapNext, lo[curSlot],
+                         hi[curSlot]);
         clearSlot(prevSlot);
     }
+    for (int slot = 0; slot < 3; ++slot)
+        clearSlot(slot);
+}
+
+void HoughAccumulator::votePlane(size_t keep)
+{
+    const int rows = g_.rows;
+    // Blocks of at least 64 rows keep the two extra rows of each under 3%.
+    const int blocks = std::max(1, std::min(getNumThreads(), rows / 64));
+    if ((int)workers_.size() < blocks)
+        workers_.resize(blocks);
+    parallel_for_(Range(0, blocks), [&](const Range& r) {
+        for (int b = r.start; b < r.end; ++b)
+        {
+            workers_[b].keep = keep;
+            voteBlock(workers_[b], (int)((int64)rows * b / blocks), (int)((int64)rows * (b + 1) / blocks));
+        }
+    }, (double)blocks);
+    activeWorkers_ = blocks;
+    peaks_.clear();
+    for (int b = 0; b < blocks; ++b)
+        peaks_.insert(peaks_.end(), workers_[b].peaks.begin(), workers_[b].peaks.end());
+}
+
+double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
+                              double minDistanceSep, std::vector<HoughPeak>& lines)
+{
+    lines.clear();
+    peaks_.clear();
+    const size_t n = edges.size();
+    if (n == 0)
+        return 0.0;
+    const float maxRadius = correctEdgesForVoting(edges, k1, kPad, corrected_);
+    sortByAngle(n);
+    halfCells_ = (int)std::ceil(maxRadius / g_.distanceStep) + 4;
+    cells_ = 2 * halfCells_ + 1;
+
+    /* A plane has some 1e5 local maxima and the selection reaches a few hundred of them, so each
+    block keeps only the `keep` strongest it has seen (addPeak), which lets a row be skipped with
+    one compare per four cells. The lines are exactly those of keeping every peak when the N-th
+    line chosen is at least every block's final threshold: every peak as strong was kept, and the
+    greedy order never looks past it. Otherwise (fewer lines than N, or a selection that went
+    deep), the plane is voted again keeping all. */
+    const size_t keep = std::max<size_t>(1024, (size_t)maxLines * 64);
+    votePlane(keep);
     lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
+    bool pruned = false;
+    float threshold = 0.f;
+    for (int b = 0; b < activeWorkers_; ++b)
+        if (workers_[b].pruned)
+        {
+            pruned = true;
+            threshold = std::max(threshold, workers_[b].threshold);
+        }
+    if (pruned && !((int)lines.size() == maxLines && lines.back().votes >= threshold))
+    {
+        votePlane(std::numeric_limits<size_t>::max() / 4);
+        lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
+    }
     double score = 0.0;
     for (const HoughPeak& l : lines)
         score += l.votes;

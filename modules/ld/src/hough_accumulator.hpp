@@ -16,52 +16,87 @@ struct HoughPeak
     int cell;  //!< distance from the centre = (cell - halfCells) * distanceStep
 };
 
+//! What every p shares: the angle rows and their cosines. Read-only once made, so one serves all
+//! the threads of a search.
+struct HoughGeometry
+{
+    HoughGeometry(double angleStepDeg, double distanceStep, double maxAngleDeg);
+    double angleStep;     // radians
+    double distanceStep;  // pixels
+    double maxAngle;      // radians
+    int rows;
+    int bandBins;         // angle bins a point's votes can reach on each side
+    std::vector<float> cosTable, sinTable;
+};
+
 /** Votes of corrected edge points in the (alpha, d) plane, with d measured from the distortion
 centre, and the N strongest well-separated lines.
 
 The plane is never stored whole. Each edge point votes only for angles within maxAngle of its own
 orientation, so after a counting sort of the points by angle, one row (one angle) at a time
-receives the votes of a narrow band of points. Three consecutive rows are enough to find the 3x3
-local maxima, and a row of a few thousand floats stays in L1 cache: memory is O(rows + points)
-instead of the O(angles x distances x p) of a stored volume, and the votes land in cache.
+receives the votes of a narrow band of points, contiguous in the sorted arrays. Three consecutive
+rows are enough to find the 3x3 local maxima, and a row of a few thousand floats stays in L1
+cache: memory is O(rows + points) instead of the O(angles x distances x p) of a stored volume, and
+the votes land in cache.
 
 Angles wrap: the line (alpha + pi, d) is the line (alpha, -d), so row -1 is the last row with
-its distance axis reversed; the distance axis is symmetric about 0 for that reason. */
+its distance axis reversed; the distance axis is symmetric about 0 for that reason.
+
+The rows are split into contiguous blocks voted in parallel (cv::parallel_for_), each block with
+its own three rows, so that one p uses every core: a search that needs one p at a time (the
+coarse-to-fine one) is not left with idle threads. Within an outer parallel loop the blocks run
+one after the other. The peaks found, hence the lines, do not depend on the split.
+
+An accumulator keeps its buffers from one vote to the next: a caller scoring several p allocates
+once. Not thread-safe: one per concurrent caller. */
 class HoughAccumulator
 {
 public:
-    HoughAccumulator(double angleStepDeg, double distanceStep, double maxAngleDeg);
+    explicit HoughAccumulator(const HoughGeometry& geometry);
 
-    /** Votes @p edges and returns the summed votes of the @p maxLines best local maxima that are
-    not within (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them,
-    strongest first. */
-    double vote(const CorrectedEdges& edges, int maxLines, double minAngleSepDeg, double minDistanceSep,
+    /** Corrects @p edges with the one-parameter model k1 about their centre, votes them and
+    returns the summed votes of the @p maxLines best local maxima that are not within
+    (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them, strongest first. */
+    double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
                 std::vector<HoughPeak>& lines);
 
-    int rows() const { return rows_; }
-    double angleOfRow(int row) const { return row * angleStep_; }
-    double distanceOfCell(int cell) const { return (cell - halfCells_) * distanceStep_; }
+    int rows() const { return g_.rows; }
+    double angleOfRow(int row) const { return row * g_.angleStep; }
+    double distanceOfCell(int cell) const { return (cell - halfCells_) * g_.distanceStep; }
 
 private:
-    void sortByAngle(const CorrectedEdges& edges);
+    //! What one block of rows needs: its three rows and the peaks found in it.
+    struct Worker
+    {
+        std::vector<float> rowStorage;  // three rows of cells_, all zero between votes
+        std::vector<HoughPeak> peaks;
+        size_t keep = 0;                // peaks kept by the pruning of addPeak
+        float threshold = 0.f;          // weakest peak still collected
+        bool pruned = false;            // some peak was dropped or not collected
+    };
+
+    void sortByAngle(size_t n);
+    void voteBlock(Worker& w, int firstRow, int endRow) const;
     void voteRow(int row, float* plane, int& lo, int& hi) const;
-    void collectPeaks(int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
-                      bool nextFlipped, int lo, int hi);
+    void voteRange(int begin, int end, float c, float s, float beta, float* plane, int& lo, int& hi) const;
+    static void addPeak(Worker& w, float v, int row, int cell);
+    void collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
+                      bool nextFlipped, int lo, int hi) const;
+    void votePlane(size_t keep);
     std::vector<HoughPeak> selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep);
 
-    double angleStep_;     // radians
-    double distanceStep_;  // pixels
-    double maxAngle_;      // radians
-    int rows_;
+    const HoughGeometry& g_;
     int halfCells_ = 0;
     int cells_ = 0;
-    int bandBins_;         // angle bins a point's votes can reach on each side
 
-    std::vector<float> cosTable_, sinTable_;
+    CorrectedEdges corrected_;
+    std::vector<int> bin_;
     // points sorted by angle bin: bin b holds [binStart_[b], binStart_[b+1])
-    std::vector<int> binStart_;
+    std::vector<int> binStart_, fill_;
     std::vector<float> sx_, sy_, sangle_;
-    std::vector<HoughPeak> peaks_;
+    std::vector<Worker> workers_;
+    int activeWorkers_ = 0;
+    std::vector<HoughPeak> peaks_;  // every worker's, for the selection
 };
 
 } // namespace detail

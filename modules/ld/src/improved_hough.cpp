@@ -2,6 +2,7 @@
 #include "hough_accumulator.hpp"
 #include "improved_hough.hpp"
 
+
 namespace cv {
 namespace ld {
 
@@ -35,14 +36,12 @@ HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSiz
     centered = centerEdges(pts, angles, center);
 }
 
-double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines)
+double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
+                std::vector<HoughLine>& lines)
 {
     const DivisionModel model = DivisionModel::fromPWithCenter(p, in.center, in.rMax);
-    CorrectedEdges corrected;
-    correctEdges(in.centered, model.k1, 0.0, corrected);
-    HoughAccumulator acc(params.angleStep, params.distanceStep, params.maxAngle);
     std::vector<HoughPeak> peaks;
-    const double score = acc.vote(corrected, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks);
+    const double score = acc.vote(in.centered, model.k1, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks);
     lines.clear();
     for (const HoughPeak& pk : peaks)
     {
@@ -54,6 +53,13 @@ double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, 
         lines.push_back(l);
     }
     return score;
+}
+
+double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines)
+{
+    const HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
+    HoughAccumulator acc(geometry);
+    return scoreAtP(in, p, params, acc, lines);
 }
 
 } // namespace detail
@@ -68,19 +74,15 @@ double houghScoreAtP(InputArray points, InputArray orientations, Size imageSize,
 
 namespace {
 
-/** Scores the given indices of the p grid in parallel, one p per task: each task owns its
-accumulator, so nothing is shared but the read-only input. */
+/** Scores the given indices of the p grid, one p after the other: each vote spreads its rows over
+the threads (HoughAccumulator), which balances the load whatever the number of p (the cost of a
+p grows with p) and lets one accumulator's buffers serve every p. */
 void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
-                  const EstimationParams& params, std::vector<double>& scores,
+                  const EstimationParams& params, detail::HoughAccumulator& acc, std::vector<double>& scores,
                   std::vector<std::vector<HoughLine>>& lines)
 {
-    parallel_for_(Range(0, (int)indices.size()), [&](const Range& r) {
-        for (int t = r.start; t < r.end; ++t)
-        {
-            const int i = indices[t];
-            scores[i] = detail::scoreAtP(in, grid[i], params, lines[i]);
-        }
-    }, (double)indices.size());
+    for (int i : indices)
+        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i]);
 }
 
 } // namespace
@@ -99,12 +101,14 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
     std::vector<int> all(count);
     for (int i = 0; i < count; ++i)
         all[i] = i;
+    const detail::HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
+    detail::HoughAccumulator acc(geometry);
     if (!params.fastSearch)
-        scoreIndices(in, result.pValues, all, params, result.scores, lines);
+        scoreIndices(in, result.pValues, all, params, acc, result.scores, lines);
     else
         detail::coarseToFineSearch(in, result.pValues, params, result.scores, lines,
                                    [&](const std::vector<int>& idx) {
-                                       scoreIndices(in, result.pValues, idx, params, result.scores, lines);
+                                       scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines);
                                    });
 
     // p0: the largest score; the first one on ties, as Algorithm 1's strict '>' does.

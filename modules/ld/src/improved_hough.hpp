@@ -23,8 +23,13 @@ struct HoughInput
 
 std::vector<double> pGrid(const EstimationParams& params);
 
+class HoughAccumulator;
+
 //! One slice of Algorithm 1: the score of p and its N best lines (image coordinates).
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines);
+//! The same with a caller's accumulator, whose buffers serve from one p to the next.
+double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
+                std::vector<HoughLine>& lines);
 
 /** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
 wants scored (they land in scores / lines) and leaves the rest NaN. */

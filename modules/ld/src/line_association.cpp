@@ -1,5 +1,6 @@
 // Stage 2b (end of §3 and start of §4): which edge points belong to each detected line.
 #include "improved_hough.hpp"
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace cv {
 namespace ld {
@@ -62,17 +63,15 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
     if (lines.empty() || pts.empty())
         return result;
 
-    detail::CorrectedEdges corrected;
-    correctEdges(detail::centerEdges(pts, angles, model.center), model.k1, model.k2, corrected);
-
     // Lines in centred coordinates: n . u + e = 0 with e = d + n . c.
     const size_t nl = lines.size();
-    std::vector<double> nx(nl), ny(nl), e(nl);
+    std::vector<double> nx(nl), ny(nl), e(nl), lineAngle(nl);
     for (size_t j = 0; j < nl; ++j)
     {
         nx[j] = std::cos(lines[j].angle);
         ny[j] = std::sin(lines[j].angle);
         e[j] = lines[j].distance + nx[j] * model.center.x + ny[j] * model.center.y;
+        lineAngle[j] = lines[j].angle;
     }
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
     // Edge density over the region the edges cover (the image, as far as this function knows).
@@ -82,41 +81,133 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
     const double diagonal = std::hypot(box.width, box.height);
     const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
                          (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
+    const float fk1 = (float)model.k1, fk2 = (float)model.k2;
     std::vector<std::vector<int>> members(nl);
-    for (size_t i = 0; i < pts.size(); ++i)
+
+    /* Most points are far from every line. A float test of all lines on four points at once
+    finds the few that may be within max_d (with a margin that covers its rounding: under 3e-7
+    of the magnitudes added, taken 30 times over), and only those go through the exact test in
+    double below, which decides alone: the result is that of the exact test on every point. */
+    std::vector<float> fnx(nl), fny(nl), fe(nl);
+    double magnitude = 0.0;
+    for (size_t j = 0; j < nl; ++j)
     {
+        fnx[j] = (float)nx[j];
+        fny[j] = (float)ny[j];
+        fe[j] = (float)e[j];
+        magnitude = std::max(magnitude, std::abs(e[j]));
+    }
+    // The exact test of point i against the lines of @p candidates (a bit per line, or all):
+    // lines left out are those the float test put beyond max_d, which the exact loop would skip.
+    auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates) {
+        const double hx = hxf, hy = hyf;
+        // The corrected orientation costs three transcendental functions and matters only for
+        // points within max_d of some line: it is computed for those alone.
+        float angle = -1.f;
         // The paper leaves open whether a point may join several lines; it joins the nearest
         // only, so that no point weighs twice in E(p) (Equation 11).
         int bestLine = -1;
         double bestDist = params.maxDistance;
         for (size_t j = 0; j < nl; ++j)
         {
-            const double dist = std::abs(nx[j] * corrected.x[i] + ny[j] * corrected.y[i] + e[j]);
+            if (j < 64 && !((candidates >> j) & 1))
+                continue;
+            const double dist = std::abs(nx[j] * hx + ny[j] * hy + e[j]);
             if (dist > bestDist)
                 continue;
-            if (detail::orientationDistance(corrected.angle[i], lines[j].angle) > maxAngle)
+            if (angle < 0.f)
+                angle = detail::correctedOrientation(ux, uy, std::cos(angles[i]), std::sin(angles[i]), r2, g, fk1, fk2);
+            if (detail::orientationDistance(angle, lineAngle[j]) > maxAngle)
                 continue;
             bestDist = dist;
             bestLine = (int)j;
         }
         if (bestLine >= 0)
             members[bestLine].push_back((int)i);
+    };
+    const uint64 allLines = ~(uint64)0;
+    const size_t n = pts.size();
+    size_t i = 0;
+#if CV_SIMD128
+    alignas(16) float bux[4], buy[4], br2[4], bg[4], bhx[4], bhy[4];
+    const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vk2 = v_setall_f32(fk2);
+    std::vector<v_float32x4> lnx(nl), lny(nl), le(nl);
+    for (size_t j = 0; j < nl; ++j)
+    {
+        lnx[j] = v_setall_f32(fnx[j]);
+        lny[j] = v_setall_f32(fny[j]);
+        le[j] = v_setall_f32(fe[j]);
     }
+    // Past 64 lines the candidate masks cannot name them all; such points take the full loop.
+    const size_t maskedLines = std::min<size_t>(nl, 64);
+    for (; i + 4 <= n; i += 4)
+    {
+        // The corrected points as detail::correctEdges computes them (same float operations).
+        for (int k = 0; k < 4; ++k)
+        {
+            bux[k] = (float)(pts[i + k].x - model.center.x);
+            buy[k] = (float)(pts[i + k].y - model.center.y);
+        }
+        const v_float32x4 ux = v_load_aligned(bux), uy = v_load_aligned(buy);
+        const v_float32x4 r2 = ux * ux + uy * uy;
+        const v_float32x4 g = one / (one + vk1 * r2 + vk2 * r2 * r2);
+        const v_float32x4 hx = ux * g, hy = uy * g;
+        const float reach = v_reduce_max(v_max(v_abs(hx), v_abs(hy)));
+        const v_float32x4 limit =
+            v_setall_f32((float)(params.maxDistance + 1e-5 * (2.0 * reach + magnitude) + 1e-3));
+        uint64 candidates[4] = { 0, 0, 0, 0 };
+        int any = 0;
+        for (size_t j = 0; j < maskedLines; ++j)
+        {
+            const int bits = v_signmask(v_abs(lnx[j] * hx + lny[j] * hy + le[j]) <= limit);
+            if (!bits)
+                continue;
+            any |= bits;
+            for (int k = 0; k < 4; ++k)
+                candidates[k] |= (uint64)((bits >> k) & 1) << j;
+        }
+        if (nl > maskedLines)
+            any = 15;
+        if (!any)
+            continue;
+        v_store_aligned(br2, r2);
+        v_store_aligned(bg, g);
+        v_store_aligned(bhx, hx);
+        v_store_aligned(bhy, hy);
+        for (int k = 0; k < 4; ++k)
+            if (nl > maskedLines || candidates[k])
+                exactTest(i + k, bux[k], buy[k], br2[k], bg[k], bhx[k], bhy[k], nl > maskedLines ? allLines : candidates[k]);
+    }
+#endif
+    for (; i < n; ++i)
+    {
+        const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+        const float r2 = ux * ux + uy * uy;
+        const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+        exactTest(i, ux, uy, r2, g, ux * g, uy * g, allLines);
+    }
+    std::vector<char> side;
     for (size_t j = 0; j < nl; ++j)
     {
         // A straight edge has one polarity (dark to light on the same side). The two borders of
         // a thin stripe have the same orientation modulo pi and can both lie within max_d of one
         // line; they are told apart by the sign of the gradient along the line's normal, and the
         // minority side is dropped (the paper works modulo pi and does not say).
+        const std::vector<int>& m = members[j];
+        side.resize(m.size());
         int positive = 0;
-        for (int i : members[j])
-            positive += nx[j] * std::cos(angles[i]) + ny[j] * std::sin(angles[i]) > 0;
-        const bool keepPositive = 2 * positive >= (int)members[j].size();
+        for (size_t q = 0; q < m.size(); ++q)
+        {
+            side[q] = nx[j] * std::cos(angles[m[q]]) + ny[j] * std::sin(angles[m[q]]) > 0;
+            positive += side[q];
+        }
+        const bool keepPositive = 2 * positive >= (int)m.size();
         DetectedLine dl;
         dl.line = lines[j];
-        for (int i : members[j])
-            if ((nx[j] * std::cos(angles[i]) + ny[j] * std::sin(angles[i]) > 0) == keepPositive)
-                dl.points.push_back(pts[i]);
+        dl.points.reserve(keepPositive ? positive : m.size() - positive);
+        for (size_t q = 0; q < m.size(); ++q)
+            if ((side[q] != 0) == keepPositive)
+                dl.points.push_back(pts[m[q]]);
         if ((int)dl.points.size() < params.minLength)
             continue;
         if (!isSignificant(dl, density, diagonal, tests, params))

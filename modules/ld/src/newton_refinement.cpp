@@ -1,5 +1,5 @@
 // Stage 3 of the method (§4, Algorithm 2): damped Newton on E(p).
-#include "precomp.hpp"
+#include "straightness.hpp"
 
 namespace cv {
 namespace ld {
@@ -14,10 +14,12 @@ RefinementResult refineDivisionNewton(const std::vector<DetectedLine>& lines, do
         CV_Error_(Error::StsOutOfRange, ("rMax must be finite and positive, got %g", rMax));
     const double t0 = detail::nowMs();
     // E at p; +inf outside the one-to-one range (Equation 8), so a step there is always rejected.
+    // The evaluator is straightnessError with the work that does not depend on p done once.
+    const detail::StraightnessEvaluator straightness(lines, center);
     auto E = [&](double p) {
         if (!(p > -0.5) || !std::isfinite(p))
             return std::numeric_limits<double>::infinity();
-        return straightnessError(lines, DivisionModel::fromPWithCenter(p, center, rMax));
+        return straightness(DivisionModel::fromPWithCenter(p, center, rMax).k1);
     };
     const double h = params.newtonStep;
     RefinementResult res;

@@ -1,5 +1,5 @@
 // E(p) of Equation 11: how far the corrected points of each line are from being straight.
-#include "precomp.hpp"
+#include "straightness.hpp"
 
 namespace cv {
 namespace ld {
@@ -7,6 +7,27 @@ namespace ld {
 namespace detail {
 
 namespace {
+
+//! DivisionModel::undistortPoint of a float point, inlined: the same operations in the same order,
+//! hence the same values, without a call per point.
+inline Point2d undistortInline(const DivisionModel& m, const Point2f& p)
+{
+    const double dx = p.x - m.center.x, dy = p.y - m.center.y;
+    const double r2 = dx * dx + dy * dy;
+    const double g = 1.0 / (1.0 + m.k1 * r2 + m.k2 * r2 * r2);
+    return Point2d(m.center.x + dx * g, m.center.y + dy * g);
+}
+
+//! The smaller eigenvalue of the centred scatter matrix, written to avoid cancellation:
+//! (sxx syy - sxy^2) / larger eigenvalue.
+inline double smallerEigenvalue(double sxx, double sxy, double syy)
+{
+    const double half = 0.5 * (sxx - syy);
+    const double larger = 0.5 * (sxx + syy) + std::sqrt(half * half + sxy * sxy);
+    if (larger <= 0.0)
+        return 0.0;
+    return std::max(0.0, (sxx * syy - sxy * sxy) / larger);
+}
 
 //! Centroid and centred second moments of the corrected points of a line.
 struct CorrectedScatter
@@ -24,7 +45,7 @@ CorrectedScatter scatterOfCorrected(const std::vector<Point2f>& points, const Di
     scratch.resize(n);
     for (size_t i = 0; i < n; ++i)
     {
-        scratch[i] = model.undistortPoint(Point2d(points[i].x, points[i].y));
+        scratch[i] = undistortInline(model, points[i]);
         s.mx += scratch[i].x;
         s.my += scratch[i].y;
     }
@@ -51,12 +72,65 @@ double lineResidual(const std::vector<Point2f>& points, const DivisionModel& mod
     if (points.size() < 2)
         return 0.0;
     const CorrectedScatter s = scatterOfCorrected(points, model, scratch);
-    const double half = 0.5 * (s.sxx - s.syy);
-    // smaller eigenvalue, written to avoid cancellation: (sxx syy - sxy^2) / larger eigenvalue
-    const double larger = 0.5 * (s.sxx + s.syy) + std::sqrt(half * half + s.sxy * s.sxy);
-    if (larger <= 0.0)
-        return 0.0;
-    return std::max(0.0, (s.sxx * s.syy - s.sxy * s.sxy) / larger);
+    return smallerEigenvalue(s.sxx, s.sxy, s.syy);
+}
+
+StraightnessEvaluator::StraightnessEvaluator(const std::vector<DetectedLine>& lines, Point2d center) : center_(center)
+{
+    size_t total = 0;
+    for (const DetectedLine& l : lines)
+        total += l.points.size();
+    dx_.reserve(total);
+    dy_.reserve(total);
+    r2_.reserve(total);
+    for (const DetectedLine& l : lines)
+    {
+        if (l.points.size() < 2)
+            continue; // no line through one point: straightnessError skips it too
+        for (const Point2f& p : l.points)
+        {
+            const double dx = p.x - center.x, dy = p.y - center.y;
+            dx_.push_back(dx);
+            dy_.push_back(dy);
+            r2_.push_back(dx * dx + dy * dy);
+        }
+        lineEnd_.push_back(dx_.size());
+        count_ += l.points.size();
+    }
+    qx_.resize(dx_.size());
+    qy_.resize(dx_.size());
+}
+
+double StraightnessEvaluator::operator()(double k1) const
+{
+    double sum = 0.0;
+    size_t begin = 0;
+    for (size_t end : lineEnd_)
+    {
+        const double n = (double)(end - begin);
+        double mx = 0, my = 0;
+        for (size_t i = begin; i < end; ++i)
+        {
+            const double g = 1.0 / (1.0 + k1 * r2_[i]);
+            qx_[i] = center_.x + dx_[i] * g;
+            qy_[i] = center_.y + dy_[i] * g;
+            mx += qx_[i];
+            my += qy_[i];
+        }
+        mx /= n;
+        my /= n;
+        double sxx = 0, sxy = 0, syy = 0;
+        for (size_t i = begin; i < end; ++i)
+        {
+            const double dx = qx_[i] - mx, dy = qy_[i] - my;
+            sxx += dx * dx;
+            sxy += dx * dy;
+            syy += dy * dy;
+        }
+        sum += smallerEigenvalue(sxx, sxy, syy);
+        begin = end;
+    }
+    return count_ ? sum / (double)count_ : 0.0;
 }
 
 HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionModel& model)

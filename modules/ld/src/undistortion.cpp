@@ -1,5 +1,6 @@
 // Stage 4 of the method (§5, Algorithm 3): the distortion-free image.
 #include "precomp.hpp"
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace cv {
 namespace ld {
@@ -161,51 +162,140 @@ void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1
     // space allows; the table costs microseconds.
     const RadialInverseTable table(model, maxRel, 0.5);
 
-    Mat mx(out, CV_32F), my(out, CV_32F);
     const double cxs = model.center.x, cys = model.center.y;
     const float outside = -(float)(imageSize.width + imageSize.height);
-    parallel_for_(Range(0, out.height), [&](const Range& rows) {
-        for (int y = rows.start; y < rows.end; ++y)
+    // One output pixel, exactly as the table defines it: the reference of the vector loop below.
+    auto pixel = [&](double rx, double ry, float& px, float& py) {
+        const double rHat = std::sqrt(rx * rx + ry * ry);
+        if (rHat < 1e-12)
         {
-            float* px = mx.ptr<float>(y);
-            float* py = my.ptr<float>(y);
-            const double ry = relY0 + scale * y;
-            for (int x = 0; x < out.width; ++x)
-            {
-                const double rx = relX0 + scale * x;
-                const double rHat = std::sqrt(rx * rx + ry * ry);
-                if (rHat < 1e-12)
-                {
-                    px[x] = (float)cxs;
-                    py[x] = (float)cys;
-                    continue;
-                }
-                const double r = table(rHat);
-                if (r < 0)
-                {
-                    px[x] = py[x] = outside;
-                    continue;
-                }
-                const double f = r / rHat;
-                px[x] = (float)(cxs + rx * f);
-                py[x] = (float)(cys + ry * f);
-            }
+            px = (float)cxs;
+            py = (float)cys;
+            return;
         }
-    });
+        const double r = table(rHat);
+        if (r < 0)
+        {
+            px = py = outside;
+            return;
+        }
+        const double f = r / rHat;
+        px = (float)(cxs + rx * f);
+        py = (float)(cys + ry * f);
+    };
+    // Row y of the maps, as floats; the vector loop does the table's operations in double, in
+    // the same order, so it writes the same floats.
+    const std::vector<double>& tv = table.values();
+    const double tableStep = table.step(), validLimit = table.validLimit(), exactFrom = table.exactFrom();
+    const int lastNode = (int)tv.size() - 2;
+    auto mapRow = [&](int y, float* px, float* py) {
+        const double ry = relY0 + scale * y;
+        int x = 0;
+#if CV_SIMD128_64F
+        const v_float64x2 vry = v_setall_f64(ry), vscale = v_setall_f64(scale), vrelX0 = v_setall_f64(relX0);
+        const v_float64x2 tiny = v_setall_f64(1e-12), vvalid = v_setall_f64(validLimit);
+        const v_float64x2 vexact = v_setall_f64(exactFrom), vstep = v_setall_f64(tableStep);
+        const v_float64x2 one = v_setall_f64(1.0), zero = v_setzero_f64();
+        const v_float64x2 vcx = v_setall_f64(cxs), vcy = v_setall_f64(cys);
+        alignas(16) int node[4];
+        for (; x + 4 <= out.width; x += 4)
+        {
+            v_float64x2 rx[2], rHat[2], r[2];
+            bool plain = true;
+            for (int h = 0; h < 2; ++h)
+            {
+                rx[h] = vrelX0 + vscale * v_float64x2((double)(x + 2 * h), (double)(x + 2 * h + 1));
+                rHat[h] = v_sqrt(rx[h] * rx[h] + vry * vry);
+                // The table's interpolation applies: not the centre, inside the valid range, before
+                // the exact inverse takes over. Anything else goes through the scalar reference.
+                plain = plain && v_check_all((rHat[h] >= tiny) & (rHat[h] <= vvalid) & (rHat[h] < vexact));
+            }
+            if (!plain)
+            {
+                for (int k = 0; k < 4; ++k)
+                    pixel(relX0 + scale * (x + k), ry, px[x + k], py[x + k]);
+                continue;
+            }
+            for (int h = 0; h < 2; ++h)
+            {
+                const v_float64x2 pos = rHat[h] / vstep;
+                v_int32x4 i = v_min(v_trunc(pos), v_setall_s32(lastNode));
+                v_store_aligned(node, i);
+                const v_float64x2 w = pos - v_cvt_f64(i);
+                const v_float64x2 v0(tv[node[0]], tv[node[1]]), v1(tv[node[0] + 1], tv[node[1] + 1]);
+                r[h] = (one - w) * v0 + w * v1;
+            }
+            if (!v_check_all((r[0] >= zero) & (r[1] >= zero)))
+            {
+                for (int k = 0; k < 4; ++k)
+                    pixel(relX0 + scale * (x + k), ry, px[x + k], py[x + k]);
+                continue;
+            }
+            const v_float64x2 f0 = r[0] / rHat[0], f1 = r[1] / rHat[1];
+            v_store(px + x, v_cvt_f32(vcx + rx[0] * f0, vcx + rx[1] * f1));
+            v_store(py + x, v_cvt_f32(vcy + vry * f0, vcy + vry * f1));
+        }
+#endif
+        for (; x < out.width; ++x)
+            pixel(relX0 + scale * x, ry, px[x], py[x]);
+    };
+
+    // The maps are written in place, row by row: no full-size temporary for CV_32FC1 and
+    // CV_32FC2, and for CV_16SC2 the float rows are converted while they are in cache.
+    Mat m1, m2;
     if (m1type == CV_32FC1)
     {
-        mx.copyTo(map1);
-        my.copyTo(map2);
+        map1.create(out, CV_32FC1);
+        map2.create(out, CV_32FC1);
+        m1 = map1.getMat();
+        m2 = map2.getMat();
     }
     else if (m1type == CV_32FC2)
     {
-        Mat xy;
-        merge(std::vector<Mat>{ mx, my }, xy);
-        xy.copyTo(map1);
+        map1.create(out, CV_32FC2);
         map2.release();
+        m1 = map1.getMat();
     }
     else
-        convertMaps(mx, my, map1, map2, CV_16SC2);
+    {
+        map1.create(out, CV_16SC2);
+        map2.create(out, CV_16UC1);
+        m1 = map1.getMat();
+        m2 = map2.getMat();
+    }
+    const int stripes = std::max(1, std::min(out.height, getNumThreads() * 4));
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        std::vector<float> bx(out.width), by(out.width);
+        for (int t = range.start; t < range.end; ++t)
+        {
+            const int y0 = (int)((int64)out.height * t / stripes), y1 = (int)((int64)out.height * (t + 1) / stripes);
+            for (int y = y0; y < y1; ++y)
+            {
+                if (m1type == CV_32FC1)
+                {
+                    mapRow(y, m1.ptr<float>(y), m2.ptr<float>(y));
+                    continue;
+                }
+                mapRow(y, bx.data(), by.data());
+                if (m1type == CV_32FC2)
+                {
+                    float* xy = m1.ptr<float>(y);
+                    for (int x = 0; x < out.width; ++x)
+                    {
+                        xy[2 * x] = bx[x];
+                        xy[2 * x + 1] = by[x];
+                    }
+                }
+                else
+                {
+                    // convertMaps is elementwise: a row at a time gives the full call's values.
+                    Mat rowX(1, out.width, CV_32F, bx.data()), rowY(1, out.width, CV_32F, by.data());
+                    Mat dst1 = m1.row(y), dst2 = m2.row(y);
+                    convertMaps(rowX, rowY, dst1, dst2, CV_16SC2);
+                }
+            }
+        }
+    }, (double)stripes);
 }
 
 void undistortDivision(InputArray src, OutputArray dst, const DivisionModel& model, double alpha, Size newImageSize,

@@ -33,6 +33,7 @@ estimateDivisionModel() runs stages 1-3. Typical use:
 #include <opencv2/ld/ceres_refinement.hpp>
 #include <opencv2/ld/undistortion.hpp>
 #include <opencv2/ld/estimation.hpp>
+#include <opencv2/ld/joint_estimation.hpp>
 #include <opencv2/ld/synthetic.hpp>
 #include <opencv2/ld/opencv_export.hpp>
 

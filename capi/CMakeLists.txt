@@ -1,0 +1,85 @@
+# The flat C API of ld: libld_c.so (SONAME libld_c.so.<major>) and libld_c.a, one C99 header,
+# a pkg-config file, install rules exported in the set ldTargets, and the C example program.
+option(LD_CAPI_FUZZ "Build the libFuzzer harness of the C API (needs clang and -fsanitize=fuzzer-no-link flags)" OFF)
+
+# The header is the single source of the C API's version: the library's VERSION and SOVERSION
+# follow it, so the SONAME cannot drift from the ABI the header promises.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/ld/ld.h LD_C_VERSION_LINES REGEX "^#define LD_VERSION_(MAJOR|MINOR|PATCH) ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*#define LD_VERSION_${part} ([0-9]+).*" "\\1" LD_C_VERSION_${part} "${LD_C_VERSION_LINES}")
+endforeach()
+set(LD_C_VERSION ${LD_C_VERSION_MAJOR}.${LD_C_VERSION_MINOR}.${LD_C_VERSION_PATCH})
+if(PROJECT_VERSION AND NOT LD_C_VERSION VERSION_EQUAL PROJECT_VERSION)
+  message(AUTHOR_WARNING "capi/include/ld/ld.h says version ${LD_C_VERSION}, the project ${PROJECT_VERSION}: "
+                         "update LD_VERSION_* in ld.h (and read its ABI rules first)")
+endif()
+
+add_library(ld_c_objects OBJECT src/ld_c.cpp include/ld/ld.h)
+target_include_directories(ld_c_objects PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ld_c_objects PRIVATE ld)
+target_compile_definitions(ld_c_objects PRIVATE LD_C_BUILDING)
+set_target_properties(ld_c_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+
+set(LD_C_MAP ${CMAKE_CURRENT_SOURCE_DIR}/src/ld_c.map)
+add_library(ld_c SHARED $<TARGET_OBJECTS:ld_c_objects>)
+add_library(ld::ld_c ALIAS ld_c)
+target_include_directories(ld_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ld_c PRIVATE ld)
+target_link_options(ld_c PRIVATE "LINKER:--version-script=${LD_C_MAP}" "LINKER:--no-undefined"
+                                 "LINKER:--exclude-libs,ALL")
+set_target_properties(ld_c PROPERTIES
+  OUTPUT_NAME ld_c VERSION ${LD_C_VERSION} SOVERSION ${LD_C_VERSION_MAJOR} EXPORT_NAME ld_c
+  LINK_DEPENDS ${LD_C_MAP} LINKER_LANGUAGE CXX)
+
+add_library(ld_c_static STATIC $<TARGET_OBJECTS:ld_c_objects>)
+add_library(ld::ld_c_static ALIAS ld_c_static)
+target_include_directories(ld_c_static PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# A static C library still needs the C++ core (and the C++ runtime) at the final link.
+target_link_libraries(ld_c_static PUBLIC ld)
+set_target_properties(ld_c_static PROPERTIES OUTPUT_NAME ld_c EXPORT_NAME ld_c_static LINKER_LANGUAGE CXX)
+
+# pkg-config: ld-c.pc (the shared library; --static adds what libld_c.a needs). The prefix is
+# found from the file's own place, so an installed tree can be moved (or installed with --prefix).
+set(LD_C_PC_DIR ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_INCLUDEDIR}")
+  set(LD_C_PC_PREFIX "${CMAKE_INSTALL_PREFIX}")
+  set(LD_C_PC_LIBDIR "${CMAKE_INSTALL_FULL_LIBDIR}")
+  set(LD_C_PC_INCLUDEDIR "${CMAKE_INSTALL_FULL_INCLUDEDIR}")
+else()
+  file(RELATIVE_PATH LD_C_PC_UP /ld-root/${LD_C_PC_DIR} /ld-root)
+  string(REGEX REPLACE "/$" "" LD_C_PC_UP "${LD_C_PC_UP}")
+  set(LD_C_PC_PREFIX "\${pcfiledir}/${LD_C_PC_UP}")
+  set(LD_C_PC_LIBDIR "\${prefix}/${CMAKE_INSTALL_LIBDIR}")
+  set(LD_C_PC_INCLUDEDIR "\${prefix}/${CMAKE_INSTALL_INCLUDEDIR}")
+endif()
+set(LD_C_PC_PRIVATE_LIBS "")
+if(LD_WITH_CERES AND Ceres_FOUND)
+  set(LD_C_PC_PRIVATE_LIBS "-lceres")
+endif()
+configure_file(cmake/ld-c.pc.in ${CMAKE_CURRENT_BINARY_DIR}/ld-c.pc @ONLY)
+
+# Component ld_c, so that the C API alone can be installed: cmake --install B --component ld_c.
+install(TARGETS ld_c ld_c_static EXPORT ldTargets
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT ld_c
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ld_c NAMELINK_COMPONENT ld_c
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT ld_c
+  INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES include/ld/ld.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ld COMPONENT ld_c)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ld-c.pc DESTINATION ${LD_C_PC_DIR} COMPONENT ld_c)
+
+# The C example: plain C99 against the shared library, as a C user would build it.
+add_executable(ld_correct_c examples/ld_correct_c.c)
+set_target_properties(ld_correct_c PROPERTIES LINKER_LANGUAGE C C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(ld_correct_c PRIVATE ld_c m)
+
+if(LD_CAPI_FUZZ)
+  add_executable(ld_capi_fuzz fuzz/fuzz_capi.c)
+  set_target_properties(ld_capi_fuzz PROPERTIES C_STANDARD 99 LINKER_LANGUAGE CXX)
+  target_compile_options(ld_capi_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_options(ld_capi_fuzz PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(ld_capi_fuzz PRIVATE ld_c_static)
+endif()

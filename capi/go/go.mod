@@ -1,0 +1,3 @@
+module ld.local/capi/go
+
+go 1.21

@@ -1,0 +1,360 @@
+/*
+ * ld.h - the flat C API of ld: automatic radial lens distortion correction from one photograph
+ * (one-parameter division model; Aleman-Flores, Alvarez, Gomez, Santana-Cedres, IPOL 2014).
+ *
+ * C99, usable from C++ and from any language with a C foreign-function interface. No C++ type and
+ * no exception crosses this interface.
+ *
+ * ------------------------------------------------------------------------------------------------
+ * ABI RULES
+ * ------------------------------------------------------------------------------------------------
+ *  1. The shared library is libld_c.so.N with N = LD_VERSION_MAJOR. Within one N, no function is
+ *     removed or changes signature, no enumerator changes value, no struct field moves or changes
+ *     type. A program built against version N.a runs with any library N.b, b >= a; a program that
+ *     needs something new checks ld_version() at run time.
+ *  2. Every struct the caller passes carries `struct_size`, set by the caller to sizeof(that struct)
+ *     as its header declares it, before any call (also for structs the library fills). Structs only
+ *     grow, by fields appended at the end. The library accepts any size from the first released
+ *     layout up to its own; fields past the caller's struct_size take their defaults on input and
+ *     are not written on output. A size outside that range fails with LD_ERROR_STRUCT_SIZE.
+ *  3. Handles (ld_result, ld_undistorter) are opaque: their layout is never part of the ABI.
+ *  4. New status codes may be added: treat any code other than LD_OK as a failure.
+ *
+ * ------------------------------------------------------------------------------------------------
+ * OWNERSHIP
+ * ------------------------------------------------------------------------------------------------
+ *  - Image memory always belongs to the caller. ld_image is a view (no copy is made); the library
+ *    reads or writes it only during the call it is passed to and keeps no pointer to it.
+ *  - A handle returned through `T** out` belongs to the caller, who releases it with the matching
+ *    ld_*_destroy (NULL-safe). On failure *out is set to NULL and nothing needs releasing.
+ *  - Pointers returned by accessors (ld_result_line_points_ptr, ld_result_scores_ptr,
+ *    ld_result_warning) point into the handle: valid while the handle lives, never freed by the
+ *    caller.
+ *  - Copying accessors write into caller buffers of a stated capacity; *count always receives the
+ *    number of elements available, so a call with NULL buffers asks the size.
+ *  - ld_last_error_message() and ld_status_string() return library-owned strings.
+ *
+ * ------------------------------------------------------------------------------------------------
+ * THREAD SAFETY
+ * ------------------------------------------------------------------------------------------------
+ *  - Every function may be called from any thread. Concurrent calls on different handles, or with
+ *    no handle, are safe.
+ *  - A handle is never modified after its creation, so concurrent calls with the same handle are
+ *    also safe, except ld_*_destroy, which must not run while another call uses that handle.
+ *  - Estimates may use worker threads internally (OpenCV's parallel_for_).
+ *
+ * ------------------------------------------------------------------------------------------------
+ * ERRORS
+ * ------------------------------------------------------------------------------------------------
+ *  - Every function that can fail returns an ld_status; LD_OK is 0.
+ *  - ld_last_error_message() gives the detail of the last call on the calling thread that returned
+ *    a status: it names the function and the offending argument (e.g. "ld_estimate: image->stride
+ *    (10) is smaller than a row (16 bytes)"), and is "" after a success.
+ *  - On failure, output structs are left with their defaults (zeros) and handles set to NULL,
+ *    except where a function says otherwise.
+ *
+ * Conventions of ld: pixel centres are at integer coordinates; the default distortion centre is
+ * the image centre ((w-1)/2, (h-1)/2); the model maps a distorted point x to the corrected point
+ * c + (x - c) / (1 + k1 r^2 + k2 r^4); p = -k1 rmax^2 / (1 + k1 rmax^2) with rmax the distance
+ * from the centre to the farthest image corner; angles are in degrees except where stated.
+ */
+#ifndef LD_LD_H
+#define LD_LD_H
+
+#include <stddef.h>
+
+/* ---- version ------------------------------------------------------------------------------ */
+
+#define LD_VERSION_MAJOR 0
+#define LD_VERSION_MINOR 1
+#define LD_VERSION_PATCH 0
+/** Encodes a version as one integer, MAJOR * 10000 + MINOR * 100 + PATCH. */
+#define LD_MAKE_VERSION(major, minor, patch) ((major) * 10000 + (minor) * 100 + (patch))
+/** The version of this header. Compare with ld_version(), the version of the library. */
+#define LD_VERSION LD_MAKE_VERSION(LD_VERSION_MAJOR, LD_VERSION_MINOR, LD_VERSION_PATCH)
+
+#if defined(_WIN32) && defined(LD_C_SHARED)
+#  if defined(LD_C_BUILDING)
+#    define LD_API __declspec(dllexport)
+#  else
+#    define LD_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) && defined(LD_C_BUILDING)
+#  define LD_API __attribute__((visibility("default")))
+#else
+#  define LD_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* ---- status ------------------------------------------------------------------------------- */
+
+/** Result of every call that can fail. Values are stable (ABI rule 1). */
+typedef enum ld_status {
+    LD_OK = 0,
+    LD_ERROR_NULL_ARGUMENT = 1,      /**< a required pointer is NULL */
+    LD_ERROR_INVALID_ARGUMENT = 2,   /**< a value is NaN/infinite, inconsistent, misaligned, ... */
+    LD_ERROR_OUT_OF_RANGE = 3,       /**< a value is outside its domain (parameter, index, p) */
+    LD_ERROR_BAD_SIZE = 4,           /**< an image size or stride is impossible or does not match */
+    LD_ERROR_UNSUPPORTED_FORMAT = 5, /**< channels or depth ld does not handle */
+    LD_ERROR_NO_LINES = 6,           /**< the image holds no usable straight line */
+    LD_ERROR_NOT_IMPLEMENTED = 7,    /**< a feature missing from this build (e.g. Ceres) */
+    LD_ERROR_STRUCT_SIZE = 8,        /**< a struct_size this library does not know */
+    LD_ERROR_BUFFER_TOO_SMALL = 9,   /**< an output buffer or image is smaller than needed */
+    LD_ERROR_OUT_OF_MEMORY = 10,     /**< an allocation failed */
+    LD_ERROR_INTERNAL = 11           /**< anything else; the message says what */
+} ld_status;
+
+/** The name of a status, e.g. "LD_ERROR_NO_LINES"; "LD_STATUS_UNKNOWN" for other values. Never
+ * NULL; static storage. */
+LD_API const char* ld_status_string(ld_status status);
+
+/** Detail of the last call on this thread that returned an ld_status ("" after a success). Never
+ * NULL. Valid until the next ld_* call on this thread. */
+LD_API const char* ld_last_error_message(void);
+
+/** The library's version, as LD_MAKE_VERSION makes it (LD_VERSION of the header it was built
+ * from). */
+LD_API int ld_version(void);
+
+/* ---- images ------------------------------------------------------------------------------- */
+
+/** Depth of one sample of an image. */
+typedef enum ld_depth {
+    LD_DEPTH_8U = 0,  /**< unsigned 8-bit */
+    LD_DEPTH_16U = 1, /**< unsigned 16-bit, native endianness */
+    LD_DEPTH_32F = 2  /**< 32-bit float, native endianness; for estimation every sample must be
+                           finite with |v| <= 1e18 (any scale works: edges are found by percentiles) */
+} ld_depth;
+
+/** A view of caller memory holding an image; nothing is copied.
+ *
+ * Pixel (x, y), channel c, is at data + y * stride + (x * channels + c) * bytes_per_sample.
+ * Rows are stored top to bottom; channels are interleaved (1: gray, 3: BGR, 4: BGRA). */
+typedef struct ld_image {
+    size_t struct_size; /**< sizeof(ld_image) */
+    void* data;         /**< first pixel; aligned to bytes_per_sample. Read-only for inputs. */
+    size_t size;        /**< bytes available at data: at least stride * (height - 1) + a row */
+    int width;          /**< pixels, > 0 */
+    int height;         /**< pixels, > 0 */
+    ptrdiff_t stride;   /**< bytes from one row to the next: >= a row, a multiple of the sample size */
+    int channels;       /**< 1, 3 or 4 */
+    int depth;          /**< an ld_depth */
+} ld_image;
+
+/* ---- estimation parameters ---------------------------------------------------------------- */
+
+/** Refinement of stage 3. */
+typedef enum ld_refine_method {
+    LD_REFINE_NEWTON = 0, /**< damped Newton on E(p), the paper's Algorithm 2 */
+    LD_REFINE_CERES = 1,  /**< Ceres on the same cost (builds with Ceres) */
+    LD_REFINE_BOTH = 2    /**< Newton, cross-checked by Ceres */
+} ld_refine_method;
+
+/** Model fitted in stage 3. */
+typedef enum ld_model_kind {
+    LD_MODEL_K1 = 0,          /**< one-parameter division model about the image centre (paper) */
+    LD_MODEL_K1_CENTER = 1,   /**< k1 and the distortion centre */
+    LD_MODEL_K1K2_CENTER = 2  /**< k1, k2 and the distortion centre */
+} ld_model_kind;
+
+/** Every parameter of the estimation. ld_params_init sets the paper's defaults (Tables 2 and 3,
+ * given in brackets); the library validates all of them and names the first bad one. */
+typedef struct ld_params {
+    size_t struct_size;           /**< sizeof(ld_params), set before ld_params_init */
+    /* stage 1: Canny edges */
+    double canny_sigma;           /**< Gaussian standard deviation, px (2.0) */
+    double canny_low;             /**< low hysteresis threshold, percentile of the gradient (0.7) */
+    double canny_high;            /**< high threshold, percentile in [canny_low, 1) (0.8) */
+    /* stage 2: improved Hough transform */
+    double max_distance;          /**< point-to-line distance for association, px (3.0) */
+    double max_angle;             /**< point/line orientation difference, degrees (2.0) */
+    int max_lines;                /**< number of most voted lines N (30) */
+    double angle_step;            /**< Hough angle resolution, degrees (0.1) */
+    double distance_step;         /**< Hough distance resolution, px (1.0) */
+    double p_min;                 /**< smallest p of the Hough grid, > -0.5 (0.0) */
+    double p_max;                 /**< largest p, >= p_min (3.0) */
+    double p_step;                /**< step of p, > 0 (0.1) */
+    int min_length;               /**< fewest points of a kept line (5) */
+    double min_angle_sep;         /**< orientation separation of two lines, degrees (2.0) */
+    double min_distance_sep;      /**< distance separation of two lines, px (20.0) */
+    int fast_search;              /**< 0: every p of the grid (paper); 1: coarse to fine (0) */
+    /* stage 3: refinement */
+    int refine_method;            /**< an ld_refine_method (LD_REFINE_NEWTON) */
+    int model;                    /**< an ld_model_kind (LD_MODEL_K1) */
+    double newton_step;           /**< finite-difference step of E(p) (1e-4) */
+    double newton_tolerance;      /**< stop when |p_new - p| <= this (1e-8) */
+    int max_iterations;           /**< cap on refinement iterations (100) */
+    double cross_check_tolerance; /**< LD_REFINE_BOTH warns past this |p_newton - p_ceres| (1e-4) */
+} ld_params;
+
+/** Sets every field of *params to its default. params->struct_size must be set first:
+ *     ld_params params; params.struct_size = sizeof params; ld_params_init(&params); */
+LD_API ld_status ld_params_init(ld_params* params);
+
+/* ---- the model ---------------------------------------------------------------------------- */
+
+/** A division model: x_corrected = c + (x - c) / (1 + k1 r^2 + k2 r^4), r = |x - c|. */
+typedef struct ld_model {
+    size_t struct_size; /**< sizeof(ld_model) */
+    double k1;          /**< px^-2 */
+    double k2;          /**< px^-4; 0 for the one-parameter model */
+    double cx, cy;      /**< distortion centre, px */
+    double p;           /**< normalised parameter for the image it was made for (output only: the
+                             library never reads it) */
+} ld_model;
+
+/** The one-parameter model of normalised parameter p for a width x height image, centred on the
+ * image centre. p must be > -0.5 (Equation 8 of the paper). */
+LD_API ld_status ld_model_from_p(double p, int width, int height, ld_model* model);
+
+/* ---- estimation --------------------------------------------------------------------------- */
+
+/** The figures of an estimate. */
+typedef struct ld_report {
+    size_t struct_size;          /**< sizeof(ld_report) */
+    int width, height;           /**< image size */
+    int lines_found;             /**< 1 on success; 0 when the estimate found no line */
+    double r_max;                /**< distance from the centre to the farthest corner, px */
+    double p0;                   /**< best p of the Hough grid */
+    double p;                    /**< refined p */
+    double k1;                   /**< refined k1 */
+    double cx, cy;               /**< distortion centre */
+    double error0;               /**< E(p0), px^2 (Equation 11) */
+    double error;                /**< E(p), px^2 */
+    int num_edge_points;         /**< edge points of stage 1 */
+    int num_lines;               /**< lines kept */
+    int num_points;              /**< edge points on those lines */
+    int iterations;              /**< refinement iterations */
+    int converged;               /**< 1 when the refinement reached its tolerance */
+    double time_edges_ms;        /**< stage 1 */
+    double time_hough_ms;        /**< stage 2, voting */
+    double time_association_ms;  /**< stage 2, points to lines */
+    double time_refine_ms;       /**< stage 3 */
+    double time_total_ms;        /**< the whole estimate */
+} ld_report;
+
+/** Opaque, immutable outcome of an estimate: the report, the lines and their points, the Hough
+ * score curve. Release with ld_result_destroy. */
+typedef struct ld_result ld_result;
+
+/** Estimates the division model of a photograph (stages 1-3 of the paper).
+ *
+ * @param image  the photograph (1, 3 or 4 channels of 8U, 16U or 32F), at least 8x8.
+ * @param params NULL for the defaults.
+ * @param model  optional (NULL): receives the model, centred on the image centre, and its p.
+ * @param report optional: receives the figures. On LD_ERROR_NO_LINES it is filled as far as the
+ *               estimate went (lines_found = 0, num_edge_points, p0, ...).
+ * @param result optional: receives a handle with the lines and the score curve; NULL on failure.
+ * @return LD_OK; LD_ERROR_NO_LINES when the image holds no usable line (uniform, noise, ...); an
+ *         error naming the bad argument otherwise. */
+LD_API ld_status ld_estimate(const ld_image* image, const ld_params* params, ld_model* model,
+                             ld_report* report, ld_result** result);
+
+/** Releases a result; NULL does nothing. */
+LD_API void ld_result_destroy(ld_result* result);
+
+/** The model and the report of an estimate. */
+LD_API ld_status ld_result_model(const ld_result* result, ld_model* model);
+LD_API ld_status ld_result_report(const ld_result* result, ld_report* report);
+
+/** Number of lines kept by the estimate. */
+LD_API ld_status ld_result_line_count(const ld_result* result, size_t* count);
+
+/** Line `index` (< count): cos(angle) x + sin(angle) y + distance = 0 in corrected coordinates,
+ * angle in RADIANS in [0, pi), distance in px; its Hough votes and its number of points. Each
+ * output pointer is optional. */
+LD_API ld_status ld_result_line(const ld_result* result, size_t index, double* angle, double* distance,
+                                double* votes, size_t* num_points);
+
+/** Copies the edge points of line `index` (distorted image coordinates) into xy as interleaved
+ * x, y doubles. capacity is in points. *count (required) receives the number of points; xy may be
+ * NULL to ask it. LD_ERROR_BUFFER_TOO_SMALL when xy is given and capacity < *count. */
+LD_API ld_status ld_result_line_points(const ld_result* result, size_t index, double* xy, size_t capacity,
+                                       size_t* count);
+
+/** The points of line `index` without a copy: *xy points to *count interleaved x, y floats
+ * owned by the result. */
+LD_API ld_status ld_result_line_points_ptr(const ld_result* result, size_t index, const float** xy,
+                                           size_t* count);
+
+/** The Hough score curve (Figure 1 of the paper): for each p of the grid, the summed votes of its
+ * best lines (NaN where a fast search skipped p). Either buffer may be NULL; capacity is in
+ * elements; *count (required) receives the length. */
+LD_API ld_status ld_result_scores(const ld_result* result, double* p_values, double* scores, size_t capacity,
+                                  size_t* count);
+
+/** The same without a copy: arrays of *count doubles owned by the result. */
+LD_API ld_status ld_result_scores_ptr(const ld_result* result, const double** p_values, const double** scores,
+                                      size_t* count);
+
+/** Warnings of the estimate (e.g. Newton and Ceres disagree). */
+LD_API ld_status ld_result_warning_count(const ld_result* result, size_t* count);
+LD_API ld_status ld_result_warning(const ld_result* result, size_t index, const char** text);
+
+/* ---- undistortion ------------------------------------------------------------------------- */
+
+/** Interpolation of the corrected image (values are OpenCV's). */
+typedef enum ld_interpolation {
+    LD_INTERP_NEAREST = 0,
+    LD_INTERP_LINEAR = 1,
+    LD_INTERP_CUBIC = 2,
+    LD_INTERP_LANCZOS4 = 4
+} ld_interpolation;
+
+/** How the corrected image is made. */
+typedef struct ld_undistort_options {
+    size_t struct_size; /**< sizeof(ld_undistort_options), set before ld_undistort_options_init */
+    double alpha;       /**< framing: < 0 keeps the model's coordinates (the paper's, -1); 0 shows
+                             only valid pixels; 1 shows every input pixel; between interpolates */
+    int output_width;   /**< 0: the input's */
+    int output_height;  /**< 0: the input's */
+    int interpolation;  /**< an ld_interpolation (LD_INTERP_LINEAR) */
+    double border_value; /**< value of every channel where no input pixel maps (0) */
+} ld_undistort_options;
+
+/** Sets the defaults; options->struct_size must be set first. */
+LD_API ld_status ld_undistort_options_init(ld_undistort_options* options);
+
+/** Corrects src into the caller's dst (stage 4 of the paper). dst must have src's channels and
+ * depth and the output size (options' output_width x output_height, or src's size); src and dst
+ * may be the same buffer. options may be NULL (defaults). The model must be one-to-one on src. */
+LD_API ld_status ld_undistort(const ld_image* src, const ld_image* dst, const ld_model* model,
+                              const ld_undistort_options* options);
+
+/** Opaque, immutable maps that correct width x height frames with one model. */
+typedef struct ld_undistorter ld_undistorter;
+
+/** Computes the maps once, for any number of ld_undistorter_apply calls. */
+LD_API ld_status ld_undistorter_create(const ld_model* model, int width, int height,
+                                       const ld_undistort_options* options, ld_undistorter** undistorter);
+
+/** Corrects one frame; src is width x height (as created), dst the output size, same channels and
+ * depth. Same result as ld_undistort with the same model and options. */
+LD_API ld_status ld_undistorter_apply(const ld_undistorter* undistorter, const ld_image* src,
+                                      const ld_image* dst);
+
+/** The input and output sizes of an undistorter; each pointer optional. */
+LD_API ld_status ld_undistorter_size(const ld_undistorter* undistorter, int* width, int* height,
+                                     int* output_width, int* output_height);
+
+/** Releases an undistorter; NULL does nothing. */
+LD_API void ld_undistorter_destroy(ld_undistorter* undistorter);
+
+/* ---- points ------------------------------------------------------------------------------- */
+
+/** Corrects `count` points (interleaved x, y doubles): dst = model applied to src. dst may equal
+ * src. NULL arrays are allowed only when count is 0. */
+LD_API ld_status ld_undistort_points(const ld_model* model, const double* src, double* dst, size_t count);
+
+/** The inverse: distorted positions of corrected points; NaN for points with none (beyond the
+ * fold of a pincushion model). */
+LD_API ld_status ld_distort_points(const ld_model* model, const double* src, double* dst, size_t count);
+
+#ifdef __cplusplus
+} /* extern "C" */
+#endif
+
+#endif /* LD_LD_H */

@@ -1,0 +1,14 @@
+# Benchmarks of ld (Google Benchmark): every perf/*.cpp goes into one program, bin/ld_perf.
+# The files register benchmarks only (no main()): the program links benchmark::benchmark_main.
+# perf/run_benchmarks.sh runs it and writes the Markdown tables of doc/performance.md.
+find_package(benchmark QUIET)
+if(NOT benchmark_FOUND)
+  message(STATUS "ld: Google Benchmark not found (install libbenchmark-dev): the benchmarks (ld_perf) are not built")
+  return()
+endif()
+
+file(GLOB LD_PERF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(ld_perf ${LD_PERF_SOURCES})
+target_include_directories(ld_perf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ld_perf PRIVATE ld opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main)
+set_target_properties(ld_perf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

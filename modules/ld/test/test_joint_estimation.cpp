@@ -1,0 +1,243 @@
+// Joint estimation over several images of one camera: lines from all of them, one model.
+#include <gtest/gtest.h>
+#include "opencv2/ld.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+/** A facade seen through a lens of parameter @p p, of which only the rectangle @p keep is
+visible: the rest is a flat sky of the scene's median grey. Rendered without noise, so the sky
+has no edge at all and the picture really holds only the few lines of its corner. */
+Mat fewLineFacade(double p, int seed, Rect keep, Size size = Size(640, 480))
+{
+    SyntheticSceneParams sp;
+    sp.kind = SCENE_FACADE;
+    sp.size = size;
+    sp.p = p;
+    sp.seed = seed;
+    DivisionModel truth;
+    const Mat full = renderDistortedScene(sp, truth);
+    Mat sorted;
+    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
+    Mat out(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
+    full(keep).copyTo(out(keep));
+    return out;
+}
+
+//! |p - truth| of the single-image estimate, infinity when it finds no lines.
+double singleError(const Mat& image, double truth)
+{
+    try
+    {
+        EstimationReport r;
+        estimateDivisionModel(image, EstimationParams(), &r);
+        return std::abs(r.p - truth);
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsObjectNotFound) << e.what();
+        return std::numeric_limits<double>::infinity();
+    }
+}
+
+struct FewLineCase
+{
+    double p;
+    int seed;
+};
+
+class JointFewLines : public ::testing::TestWithParam<FewLineCase>
+{
+};
+
+// Three corners of three different facades, one lens. Each corner alone holds 10-20 short lines
+// (or too few to estimate at all); the three together pin p down.
+TEST_P(JointFewLines, BeatsTheWorstSingleImage)
+{
+    const FewLineCase c = GetParam();
+    const int w = 640, h = 480;
+    const Rect corners[3] = { Rect(0, 0, w / 3, h / 3), Rect(2 * w / 3, 0, w / 3, h / 3),
+                              Rect(0, 2 * h / 3, w / 3, h / 3) };
+    std::vector<Mat> images;
+    double worst = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+        images.push_back(fewLineFacade(c.p, c.seed + i, corners[i]));
+        worst = std::max(worst, singleError(images.back(), c.p));
+    }
+    JointEstimationReport report;
+    const DivisionModel model = estimateDivisionModelJoint(images, EstimationParams(), &report);
+    const double jointError = std::abs(report.joint.p - c.p);
+    EXPECT_LT(jointError, worst) << "p = " << c.p;
+    EXPECT_LT(jointError, 0.03) << "p = " << c.p;
+    EXPECT_NEAR(model.pForImage(Size(w, h)), report.joint.p, 1e-12);
+    EXPECT_EQ(model.center, imageCenter(Size(w, h)));
+
+    ASSERT_EQ(report.images.size(), 3u);
+    ASSERT_EQ(report.lineImage.size(), report.joint.lines.size());
+    int lines = 0, points = 0;
+    for (int i = 0; i < 3; ++i)
+    {
+        const EstimationReport& r = report.images[i];
+        EXPECT_TRUE(r.linesFound) << "image " << i;
+        // really few-line images: a full facade gives the 30 lines N allows
+        EXPECT_LE(r.numLines, 20) << "image " << i;
+        EXPECT_EQ(r.p, report.joint.p);
+        EXPECT_EQ((int)std::count(report.lineImage.begin(), report.lineImage.end(), i), r.numLines);
+        EXPECT_EQ(r.houghScores.size(), report.joint.houghScores.size());
+        // every line of an image lies in its visible corner
+        for (const DetectedLine& l : r.lines)
+            for (const Point2f& q : l.points)
+                ASSERT_TRUE(Rect2f(Point2f(corners[i].tl()) - Point2f(2, 2), Size2f(corners[i].size()) + Size2f(4, 4))
+                                .contains(q));
+        lines += r.numLines;
+        points += r.numPoints;
+    }
+    EXPECT_EQ(report.joint.numLines, lines);
+    EXPECT_EQ(report.joint.numPoints, points);
+    EXPECT_LE(report.joint.error, report.joint.error0 + 1e-12);
+    // the joint curve is the sum of the images' curves
+    for (size_t k = 0; k < report.joint.houghScores.size(); ++k)
+        EXPECT_NEAR(report.joint.houghScores[k],
+                    report.images[0].houghScores[k] + report.images[1].houghScores[k] +
+                        report.images[2].houghScores[k],
+                    1e-9 * std::max(1.0, report.joint.houghScores[k]));
+    EXPECT_EQ(report.joint.p0, report.joint.pValues[std::max_element(report.joint.houghScores.begin(),
+                                                                     report.joint.houghScores.end()) -
+                                                    report.joint.houghScores.begin()]);
+}
+
+INSTANTIATE_TEST_SUITE_P(Lenses, JointFewLines,
+                         ::testing::Values(FewLineCase{ 0.37, 11 }, FewLineCase{ 0.83, 11 }, FewLineCase{ 1.45, 11 }));
+
+TEST(JointEstimation, OneImageIsTheSingleEstimate)
+{
+    SyntheticSceneParams sp;
+    sp.p = 0.67;
+    sp.noiseSigma = 2.0;
+    DivisionModel truth;
+    const Mat image = renderDistortedScene(sp, truth);
+    EstimationReport single;
+    const DivisionModel a = estimateDivisionModel(image, EstimationParams(), &single);
+    JointEstimationReport joint;
+    const DivisionModel b = estimateDivisionModelJoint(std::vector<Mat>{ image }, EstimationParams(), &joint);
+    EXPECT_EQ(joint.joint.p0, single.p0);
+    EXPECT_NEAR(b.k1, a.k1, 1e-6 * std::abs(a.k1));
+    EXPECT_EQ(joint.joint.numLines, single.numLines);
+    EXPECT_EQ(joint.images[0].p0, single.p0);
+}
+
+TEST(JointEstimation, SameImageTwiceGivesTheSameModel)
+{
+    SyntheticSceneParams sp;
+    sp.kind = SCENE_CHECKERBOARD;
+    sp.p = 1.13;
+    DivisionModel truth;
+    const Mat image = renderDistortedScene(sp, truth);
+    const DivisionModel once = estimateDivisionModelJoint(std::vector<Mat>{ image });
+    JointEstimationReport report;
+    const DivisionModel twice = estimateDivisionModelJoint(std::vector<Mat>{ image, image }, EstimationParams(), &report);
+    // E is a mean over points, so doubling every line leaves it, and its minimum, unchanged
+    EXPECT_NEAR(twice.k1, once.k1, 1e-6 * std::abs(once.k1));
+    EXPECT_EQ(report.images[0].numLines, report.images[1].numLines);
+}
+
+TEST(JointEstimation, ColourAndGreyImagesMix)
+{
+    std::vector<Mat> images;
+    for (int i = 0; i < 2; ++i)
+    {
+        SyntheticSceneParams sp;
+        sp.p = 0.52;
+        sp.seed = 3 + i;
+        sp.color = i == 1;
+        DivisionModel truth;
+        images.push_back(renderDistortedScene(sp, truth));
+    }
+    JointEstimationReport report;
+    estimateDivisionModelJoint(images, EstimationParams(), &report);
+    EXPECT_NEAR(report.joint.p, 0.52, 0.01);
+}
+
+TEST(JointEstimation, RefusesImagesOfDifferentSizes)
+{
+    std::vector<Mat> images = { Mat(480, 640, CV_8UC1, Scalar(0)), Mat(480, 640, CV_8UC1, Scalar(0)),
+                                Mat(600, 800, CV_8UC1, Scalar(0)) };
+    try
+    {
+        estimateDivisionModelJoint(images);
+        FAIL() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsBadSize);
+        EXPECT_NE(e.err.find("same size"), std::string::npos) << e.err;
+        EXPECT_NE(e.err.find("image 2 is 800x600"), std::string::npos) << e.err;
+    }
+}
+
+TEST(JointEstimation, RefusesBadInput)
+{
+    auto codeOf = [](const std::function<void()>& f) {
+        try
+        {
+            f();
+        }
+        catch (const cv::Exception& e)
+        {
+            return e.code;
+        }
+        return 0;
+    };
+    EXPECT_EQ(codeOf([] { estimateDivisionModelJoint(std::vector<Mat>()); }), Error::StsBadArg);
+    EXPECT_EQ(codeOf([] { estimateDivisionModelJoint(Mat(100, 100, CV_8UC1, Scalar(3))); }), Error::StsBadArg);
+    EXPECT_EQ(codeOf([] { estimateDivisionModelJoint(std::vector<Mat>{ Mat(100, 100, CV_8UC1), Mat() }); }),
+              Error::StsBadArg);
+    // uniform images: no edges, hence no lines
+    EXPECT_EQ(codeOf([] {
+                  estimateDivisionModelJoint(std::vector<Mat>(3, Mat(120, 160, CV_8UC1, Scalar(128))));
+              }),
+              Error::StsObjectNotFound);
+    EstimationParams bad;
+    bad.cannySigma = -1;
+    EXPECT_EQ(codeOf([&] { estimateDivisionModelJoint(std::vector<Mat>(1, Mat(120, 160, CV_8UC1)), bad); }),
+              Error::StsOutOfRange);
+    EstimationParams centre;
+    centre.model = MODEL_K1_CENTER;
+    EXPECT_EQ(codeOf([&] { estimateDivisionModelJoint(std::vector<Mat>(1, Mat(120, 160, CV_8UC1)), centre); }),
+              Error::StsNotImplemented);
+    // a bad image is named
+    try
+    {
+        estimateDivisionModelJoint(std::vector<Mat>{ Mat(120, 160, CV_8UC1, Scalar(1)), Mat(120, 160, CV_64FC1) });
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(e.err.find("image 1"), std::string::npos) << e.err;
+    }
+}
+
+TEST(JointEstimation, UniformImagesAmongGoodOnesAreHarmless)
+{
+    SyntheticSceneParams sp;
+    sp.p = 0.91;
+    DivisionModel truth;
+    const Mat good = renderDistortedScene(sp, truth);
+    JointEstimationReport report;
+    estimateDivisionModelJoint(std::vector<Mat>{ Mat(good.size(), CV_8UC1, Scalar(90)), good }, EstimationParams(),
+                               &report);
+    EXPECT_NEAR(report.joint.p, 0.91, 0.01);
+    EXPECT_FALSE(report.images[0].linesFound);
+    EXPECT_EQ(report.images[0].numEdgePoints, 0);
+    EXPECT_TRUE(report.images[1].linesFound);
+}
+
+} // namespace

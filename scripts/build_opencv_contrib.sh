@@ -1,0 +1,192 @@
+#!/usr/bin/env bash
+# Builds a minimal OpenCV 4.x from source with ld as an extra module (OPENCV_EXTRA_MODULES_PATH)
+# and its Python bindings, then checks the generated cv2.ld functions from Python.
+#
+#   scripts/build_opencv_contrib.sh            # work dir: build-contrib/ at the top of ld
+#   LD_CONTRIB_WORK=/tmp/x JOBS=2 scripts/build_opencv_contrib.sh
+#   OPENCV_SRC=/path/to/opencv-4.x scripts/build_opencv_contrib.sh   # an unpacked source tree
+#
+# The source is Debian's opencv source package (the same 4.6 that libopencv-dev is built from),
+# fetched with a private apt source list so that the machine's apt configuration is left alone.
+# The PyPI sdist of opencv-python is not used: its current releases are OpenCV 5.
+#
+# Only core, imgproc, imgcodecs, calib3d (and what calib3d needs: features2d, flann), python3
+# and ld are built, statically, so that the cv2 module carries everything and cannot pick up the
+# system's OpenCV libraries at run time. It takes 30-60 minutes on 2 cores. Re-running reuses
+# the download and the build.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+WORK="${LD_CONTRIB_WORK:-$ROOT/build-contrib}"
+JOBS="${JOBS:-2}"
+# Debian's python3 and numpy: OpenCV 4.6's bindings predate numpy 2, which a python3 from
+# elsewhere on PATH (pyenv, venv) may carry.
+PYTHON="${LD_CONTRIB_PYTHON:-/usr/bin/python3}"
+SUDO=""
+if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
+
+step() { printf '\n=== %s\n' "$*"; }
+
+mkdir -p "$WORK"
+export DEBIAN_FRONTEND=noninteractive
+
+step "tools"
+need=()
+command -v dpkg-source >/dev/null || need+=(dpkg-dev)
+command -v cmake >/dev/null || need+=(cmake)
+command -v g++ >/dev/null || need+=(g++)
+[ -x "$PYTHON" ] || need+=(python3)
+[ -x "$PYTHON" ] && "$PYTHON" -c 'import numpy' 2>/dev/null || need+=(python3-numpy)
+[ -x "$PYTHON" ] && "$PYTHON" -c 'import sysconfig, os, sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' 2>/dev/null || need+=(python3-dev)
+dpkg -s libpng-dev >/dev/null 2>&1 || need+=(libpng-dev)
+dpkg -s libjpeg-dev >/dev/null 2>&1 || need+=(libjpeg-dev)
+dpkg -s zlib1g-dev >/dev/null 2>&1 || need+=(zlib1g-dev)
+if [ ${#need[@]} -gt 0 ]; then
+    echo "installing: ${need[*]}"
+    $SUDO apt-get update -qq
+    $SUDO apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+fi
+"$PYTHON" -c 'import numpy, sys; print("python", sys.version.split()[0], "numpy", numpy.__version__)'
+
+SRC="${OPENCV_SRC:-}"
+if [ -z "$SRC" ]; then
+    step "OpenCV source (Debian source package)"
+    SRC="$(ls -d "$WORK"/src/opencv-4.* 2>/dev/null | head -n1 || true)"
+    if [ -z "$SRC" ] || [ ! -f "$SRC/CMakeLists.txt" ]; then
+        apt_dir="$WORK/apt"
+        mkdir -p "$apt_dir/lists/partial" "$WORK/src"
+        echo "deb-src http://deb.debian.org/debian bookworm main" > "$apt_dir/sources.list"
+        apt_opts=(-o "Dir::Etc::SourceList=$apt_dir/sources.list" -o "Dir::Etc::SourceParts=$apt_dir/none"
+                  -o "Dir::State::Lists=$apt_dir/lists" -o "Debug::NoLocking=1")
+        apt-get "${apt_opts[@]}" update -qq
+        (cd "$WORK/src" && apt-get "${apt_opts[@]}" source -qq opencv)
+        SRC="$(ls -d "$WORK"/src/opencv-4.* | head -n1)"
+    fi
+fi
+[ -f "$SRC/CMakeLists.txt" ] || { echo "no OpenCV source tree at '$SRC'" >&2; exit 1; }
+echo "source: $SRC"
+
+step "configure"
+BUILD="$WORK/build"
+PREFIX="$WORK/install"
+cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
+    -DOPENCV_EXTRA_MODULES_PATH="$ROOT/modules" \
+    -DBUILD_LIST=core,imgproc,imgcodecs,calib3d,features2d,flann,python3,ld \
+    -DBUILD_SHARED_LIBS=OFF -DENABLE_PIC=ON \
+    -DBUILD_opencv_python3=ON -DBUILD_opencv_python2=OFF -DPYTHON3_EXECUTABLE="$PYTHON" \
+    -DPYTHON3_NUMPY_INCLUDE_DIRS="$("$PYTHON" -c 'import numpy; print(numpy.get_include())')" \
+    -DOPENCV_PYTHON3_INSTALL_PATH=python -DOPENCV_SKIP_PYTHON_LOADER=OFF \
+    -DBUILD_TESTS=OFF -DBUILD_PERF_TESTS=OFF -DBUILD_EXAMPLES=OFF -DBUILD_opencv_apps=OFF \
+    -DBUILD_DOCS=OFF -DBUILD_JAVA=OFF -DBUILD_opencv_java_bindings_generator=OFF \
+    -DBUILD_opencv_js_bindings_generator=OFF -DBUILD_opencv_objc_bindings_generator=OFF \
+    -DENABLE_PRECOMPILED_HEADERS=OFF -DCPU_DISPATCH= \
+    -DWITH_IPP=OFF -DWITH_ITT=OFF -DWITH_OPENCL=OFF -DWITH_VA=OFF -DWITH_VA_INTEL=OFF -DWITH_LAPACK=OFF \
+    -DWITH_EIGEN=OFF -DWITH_TBB=OFF -DWITH_OPENMP=OFF -DWITH_PROTOBUF=OFF -DWITH_ADE=OFF -DWITH_QUIRC=OFF \
+    -DWITH_GTK=OFF -DWITH_QT=OFF -DWITH_FFMPEG=OFF -DWITH_GSTREAMER=OFF -DWITH_V4L=OFF -DWITH_1394=OFF \
+    -DWITH_TIFF=OFF -DWITH_WEBP=OFF -DWITH_OPENEXR=OFF -DWITH_JASPER=OFF -DWITH_OPENJPEG=OFF \
+    -DWITH_IMGCODEC_HDR=OFF -DWITH_IMGCODEC_SUNRASTER=OFF -DWITH_IMGCODEC_PXM=ON -DWITH_IMGCODEC_PFM=OFF \
+    -DWITH_PNG=ON -DBUILD_PNG=OFF -DWITH_JPEG=ON -DBUILD_JPEG=OFF -DBUILD_ZLIB=OFF \
+    > "$WORK/configure.log" 2>&1 || { tail -n 40 "$WORK/configure.log"; exit 1; }
+grep -E "To be built|Python 3:|Interpreter|numpy|install path|Extra modules" -A0 "$WORK/configure.log" || true
+if ! grep -E "To be built:.* ld( |$)" "$WORK/configure.log" >/dev/null; then
+    echo "the ld module is not among the modules to build: see $WORK/configure.log" >&2
+    exit 1
+fi
+
+step "build (-j$JOBS; log: $WORK/build.log)"
+start=$(date +%s)
+cmake --build "$BUILD" -j"$JOBS" > "$WORK/build.log" 2>&1 || { grep -E "error|Error" "$WORK/build.log" | head -n 40; tail -n 20 "$WORK/build.log"; exit 1; }
+cmake --install "$BUILD" > "$WORK/install.log" 2>&1 || { tail -n 20 "$WORK/install.log"; exit 1; }
+echo "built and installed in $(( $(date +%s) - start )) s into $PREFIX"
+
+step "Python: cv2.ld"
+PYDIR="$PREFIX/python"
+[ -d "$PYDIR/cv2" ] || { echo "no cv2 package under $PYDIR" >&2; exit 1; }
+# Run from the work dir so that no other cv2 on sys.path's first entry can shadow this one.
+cd "$WORK"
+PYTHONPATH="$PYDIR" PYTHONNOUSERSITE=1 "$PYTHON" - <<'PY'
+import sys
+import numpy as np
+import cv2
+
+print("cv2", cv2.__version__, "from", cv2.__file__)
+assert hasattr(cv2, "ld"), "cv2 has no ld submodule"
+ld = cv2.ld
+print("cv2.ld functions:", ", ".join(sorted(n for n in dir(ld) if not n.startswith("_"))))
+failures = 0
+checks = 0
+
+def check(name, ok, detail=""):
+    global failures, checks
+    checks += 1
+    print(("PASS " if ok else "FAIL ") + name + ((": " + detail) if detail else ""))
+    failures += 0 if ok else 1
+
+# DivisionModel.fromP and its conversions
+# Static methods: cv2.ld.DivisionModel.fromP in newer generators, DivisionModel_fromP in all.
+fromP = getattr(ld.DivisionModel, "fromP", None) or ld.DivisionModel_fromP
+m = fromP(1.0, (640, 480))
+r_max = ld.maxRadius((640, 480), ld.imageCenter((640, 480)))
+check("DivisionModel.fromP / toP", abs(m.toP(r_max) - 1.0) < 1e-12, "k1 = %.6g, p = %.6f" % (m.k1, m.toP(r_max)))
+check("DivisionModel fields", abs(m.center[0] - 319.5) < 1e-12 and abs(m.center[1] - 239.5) < 1e-12,
+      "center = (%g, %g)" % tuple(m.center))
+
+# a synthetic facade with a known p, estimated and corrected
+sp = ld.SyntheticSceneParams()
+sp.size = (640, 480)
+sp.p = 0.73
+img, truth = ld.renderDistortedScene(sp)
+check("renderDistortedScene", img.shape == (480, 640) and img.dtype == np.uint8, str(img.shape))
+model, report = ld.estimateDivisionModel(img, ld.EstimationParams())
+p = model.pForImage((640, 480))
+check("estimateDivisionModel", abs(p - 0.73) < 0.02,
+      "p = %.4f (truth 0.73), p0 = %.2f, %d lines, E = %.4g px^2" % (p, report.p0, report.numLines, report.error))
+check("EstimationReport.lines", len(report.lines) == report.numLines and len(report.lines[0].points) > 0,
+      "%d lines, first has %d points" % (len(report.lines), len(report.lines[0].points)))
+check("EstimationReport.houghScores", len(report.houghScores) == len(report.pValues) == 31)
+
+fixed = ld.undistortDivision(img, model)
+check("undistortDivision", fixed.shape == img.shape and fixed.dtype == img.dtype)
+map1, map2 = ld.initUndistortDivisionMap(model, (640, 480), cv2.CV_32FC1)
+check("initUndistortDivisionMap + cv2.remap",
+      float(np.abs(cv2.remap(img, map1, map2, cv2.INTER_LINEAR).astype(float) - fixed.astype(float)).max()) <= 1.0)
+
+pts = np.array([[[10.0, 20.0]], [[600.0, 400.0]]], np.float64)
+und = ld.undistortPointsDivision(pts, model)
+back = ld.distortPointsDivision(und, model)
+check("undistortPointsDivision / distortPointsDivision", float(np.abs(back - pts).max()) < 1e-6)
+
+e = ld.exportRationalModel(model, (640, 480))
+check("exportRationalModel", e.distCoeffs.shape == (1, 8) and e.maxError < 0.05, "max error %.2g px" % e.maxError)
+opencv_fixed = cv2.undistort(img, e.cameraMatrix, e.distCoeffs)
+check("cv2.undistort with the exported coefficients",
+      float(np.mean(np.abs(opencv_fixed.astype(float) - fixed.astype(float)))) < 2.0)
+
+# joint estimation over several images of one camera
+sp2 = ld.SyntheticSceneParams()
+sp2.size = (640, 480)
+sp2.p = 0.73
+sp2.seed = 7
+sp2.kind = ld.SCENE_CHECKERBOARD
+img2, _ = ld.renderDistortedScene(sp2)
+jmodel, jreport = ld.estimateDivisionModelJoint([img, img2], ld.EstimationParams())
+jp = jmodel.pForImage((640, 480))
+check("estimateDivisionModelJoint", abs(jp - 0.73) < 0.02 and len(jreport.images) == 2 and
+      len(jreport.lineImage) == jreport.joint.numLines == sum(r.numLines for r in jreport.images),
+      "p = %.4f from %d + %d lines" % (jp, jreport.images[0].numLines, jreport.images[1].numLines))
+try:
+    ld.estimateDivisionModelJoint([img, img[:240, :320].copy()], ld.EstimationParams())
+    check("joint estimate refuses images of different sizes", False, "no exception")
+except cv2.error as ex:
+    check("joint estimate refuses images of different sizes", "same size" in str(ex))
+
+# "no lines found" comes through as cv2.error
+try:
+    ld.estimateDivisionModel(np.full((120, 160), 128, np.uint8), ld.EstimationParams())
+    check("no lines found", False, "no exception")
+except cv2.error as ex:
+    check("no lines found", "no lines found" in str(ex), str(ex).strip().splitlines()[-1])
+
+print("%d passed, %d failed" % (checks - failures, failures))
+sys.exit(1 if failures else 0)
+PY

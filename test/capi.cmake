@@ -1,0 +1,139 @@
+# Tests of the flat C API (capi/) and of its consumers: C, C++ (gtest), Python (ctypes), Go (cgo).
+# Everything the consumers load is the freshly built libld_c.so, named by LD_C_LIBRARY.
+if(NOT TARGET ld_c)
+  return()
+endif()
+
+set(LD_CAPI_TEST_DIR ${CMAKE_CURRENT_LIST_DIR}/capi)
+set(LD_CAPI_SRC_DIR ${PROJECT_SOURCE_DIR}/capi)
+set(LD_CAPI_WORK ${CMAKE_CURRENT_BINARY_DIR}/capi)
+file(MAKE_DIRECTORY ${LD_CAPI_WORK})
+
+# ---- test images: a helper renders synthetic distorted scenes as PGM/PPM ----------------------
+add_executable(ld_capi_scene ${LD_CAPI_TEST_DIR}/make_scene.cpp)
+# renderDistortedScene uses imgcodecs (its JPEG option), which ld does not link itself.
+target_link_libraries(ld_capi_scene PRIVATE ld opencv_imgcodecs)
+
+add_test(NAME capi_scene_images
+  COMMAND ${CMAKE_COMMAND} -DSCENE=$<TARGET_FILE:ld_capi_scene> -DOUT=${LD_CAPI_WORK}
+          -P ${LD_CAPI_TEST_DIR}/make_images.cmake)
+set_tests_properties(capi_scene_images PROPERTIES FIXTURES_SETUP capi_images LABELS capi)
+
+# ---- the header alone, as C99 and as C++, warnings as errors ------------------------------------
+set(LD_CAPI_STRICT -Wall -Wextra -pedantic -Werror)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  add_test(NAME capi_header_c99
+    COMMAND ${CMAKE_C_COMPILER} -std=c99 ${LD_CAPI_STRICT} -Wstrict-prototypes -Wmissing-prototypes
+            -fsyntax-only -x c ${LD_CAPI_SRC_DIR}/include/ld/ld.h)
+  add_test(NAME capi_header_c11
+    COMMAND ${CMAKE_C_COMPILER} -std=c11 ${LD_CAPI_STRICT} -fsyntax-only -x c ${LD_CAPI_SRC_DIR}/include/ld/ld.h)
+  set_tests_properties(capi_header_c99 capi_header_c11 PROPERTIES LABELS capi)
+endif()
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  foreach(std 98 11 17)
+    add_test(NAME capi_header_cxx${std}
+      COMMAND ${CMAKE_CXX_COMPILER} -std=c++${std} ${LD_CAPI_STRICT} -fsyntax-only -x c++
+              ${LD_CAPI_SRC_DIR}/include/ld/ld.h)
+    set_tests_properties(capi_header_cxx${std} PROPERTIES LABELS capi)
+  endforeach()
+endif()
+
+# ---- the C example, end to end: estimate, correct, write, check p against the truth ------------
+foreach(case gray_p1:scene_p1.pgm:1.0 color_p05:scene_p05.ppm:0.5 gray16_p2:scene_p2_16.pgm:2.0)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 name)
+  list(GET parts 1 image)
+  list(GET parts 2 truth)
+  get_filename_component(ext ${image} EXT)
+  add_test(NAME capi_c_example_${name}
+    COMMAND ld_correct_c ${LD_CAPI_WORK}/${image} -o ${LD_CAPI_WORK}/corrected_${name}${ext}
+            --expect-p ${truth} --tolerance 0.05
+    WORKING_DIRECTORY ${LD_CAPI_WORK})
+  set_tests_properties(capi_c_example_${name} PROPERTIES FIXTURES_REQUIRED capi_images LABELS capi TIMEOUT 300)
+endforeach()
+
+# ---- bad input, compiled as C: exact status and message for each ---------------------------------
+add_executable(ld_capi_test_errors ${LD_CAPI_TEST_DIR}/test_capi_errors.c)
+set_target_properties(ld_capi_test_errors PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                                                     LINKER_LANGUAGE C)
+target_compile_options(ld_capi_test_errors PRIVATE -Wall -Wextra -pedantic)
+target_link_libraries(ld_capi_test_errors PRIVATE ld_c m)
+add_test(NAME capi_c_errors COMMAND ld_capi_test_errors)
+set_tests_properties(capi_c_errors PROPERTIES LABELS capi TIMEOUT 300)
+
+# ---- the C API against the C++ API (static C library), and concurrency (shared library) ----------
+include(GoogleTest)
+add_executable(ld_capi_test_semantics ${LD_CAPI_TEST_DIR}/test_capi_semantics.cpp)
+# renderDistortedScene uses imgcodecs (see ld_capi_scene).
+target_link_libraries(ld_capi_test_semantics PRIVATE ld_c_static ld opencv_imgcodecs GTest::gtest GTest::gtest_main)
+gtest_discover_tests(ld_capi_test_semantics TEST_PREFIX capi_semantics. PROPERTIES LABELS capi TIMEOUT 300
+                     DISCOVERY_TIMEOUT 60)
+
+find_package(Threads REQUIRED)
+add_executable(ld_capi_test_threads ${LD_CAPI_TEST_DIR}/test_capi_threads.cpp)
+target_link_libraries(ld_capi_test_threads PRIVATE ld_c ld opencv_imgcodecs GTest::gtest GTest::gtest_main
+                                                   Threads::Threads)
+gtest_discover_tests(ld_capi_test_threads TEST_PREFIX capi_threads. PROPERTIES LABELS capi TIMEOUT 600
+                     DISCOVERY_TIMEOUT 60)
+
+# ---- Python: the ldcorrect package (ctypes, no compile step) under pytest ------------------------
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME capi_python
+    COMMAND ${Python3_EXECUTABLE} ${LD_CAPI_TEST_DIR}/run_pytest.py ${LD_CAPI_SRC_DIR}/python/tests
+            --basetemp=${LD_CAPI_WORK}/pytest
+    WORKING_DIRECTORY ${LD_CAPI_SRC_DIR}/python)
+  set_tests_properties(capi_python PROPERTIES LABELS capi TIMEOUT 600 SKIP_RETURN_CODE 77
+    ENVIRONMENT "LD_C_LIBRARY=$<TARGET_FILE:ld_c>;PYTHONPATH=${LD_CAPI_SRC_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+endif()
+
+# ---- Go: the cgo binding (capi/go/ld) under go test, and the example program end to end ----------
+find_program(LD_GO_EXECUTABLE go)
+if(LD_GO_EXECUTABLE)
+  set(LD_GO_WORK ${LD_CAPI_WORK}/go)
+  # Module-local and offline: no proxy, no toolchain download, caches inside the build tree.
+  set(LD_GO_ENV
+    "CGO_ENABLED=1" "CC=${CMAKE_C_COMPILER}"
+    "CGO_CFLAGS=-I${LD_CAPI_SRC_DIR}/include"
+    "CGO_LDFLAGS=-L$<TARGET_FILE_DIR:ld_c> -Wl,-rpath,$<TARGET_FILE_DIR:ld_c>"
+    "LD_LIBRARY_PATH=$<TARGET_FILE_DIR:ld_c>"
+    "GOCACHE=${LD_GO_WORK}/cache" "GOPATH=${LD_GO_WORK}/path" "GOMODCACHE=${LD_GO_WORK}/path/pkg/mod"
+    "GOPROXY=off" "GOTOOLCHAIN=local" "GOFLAGS=-buildvcs=false" "GOTELEMETRY=off" "GOENV=off")
+  add_test(NAME capi_go_test COMMAND ${LD_GO_EXECUTABLE} test -count=1 ./...
+           WORKING_DIRECTORY ${LD_CAPI_SRC_DIR}/go)
+  add_test(NAME capi_go_build COMMAND ${LD_GO_EXECUTABLE} build -o ${LD_GO_WORK}/ldcorrect-go ./example
+           WORKING_DIRECTORY ${LD_CAPI_SRC_DIR}/go)
+  add_test(NAME capi_go_example
+    COMMAND ${LD_GO_WORK}/ldcorrect-go -o ${LD_CAPI_WORK}/corrected_go.pgm -expect-p 1.0 -tolerance 0.05
+            ${LD_CAPI_WORK}/scene_p1.pgm
+    WORKING_DIRECTORY ${LD_CAPI_WORK})
+  set_tests_properties(capi_go_test capi_go_build capi_go_example PROPERTIES
+    LABELS capi TIMEOUT 600 ENVIRONMENT "${LD_GO_ENV}")
+  # go test and go build share the build cache: run them one after the other
+  set_tests_properties(capi_go_build PROPERTIES FIXTURES_SETUP capi_go_bin DEPENDS capi_go_test)
+  set_tests_properties(capi_go_example PROPERTIES FIXTURES_REQUIRED "capi_images;capi_go_bin")
+else()
+  message(STATUS "go not found: the Go binding of the C API is not tested")
+endif()
+
+# ---- install rules and pkg-config: a C program built against the installed C API ---------------
+add_test(NAME capi_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${LD_CAPI_WORK}/install-check
+          -DCC=${CMAKE_C_COMPILER} -DSRC=${LD_CAPI_TEST_DIR}/installed_smoke.c -P ${LD_CAPI_TEST_DIR}/check_install.cmake)
+set_tests_properties(capi_install PROPERTIES LABELS capi TIMEOUT 300)
+
+# ---- the examples of doc/capi.md build and run ----------------------------------------------------
+add_test(NAME capi_doc_example_c
+  COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/doc/capi.md -DWORK=${LD_CAPI_WORK}/doc
+          -DCC=${CMAKE_C_COMPILER} -DINCLUDE=${LD_CAPI_SRC_DIR}/include -DLIBDIR=$<TARGET_FILE_DIR:ld_c>
+          -DIMAGE=${LD_CAPI_WORK}/scene_p1.pgm -P ${LD_CAPI_TEST_DIR}/run_doc_example.cmake)
+set_tests_properties(capi_doc_example_c PROPERTIES LABELS capi TIMEOUT 300 FIXTURES_REQUIRED capi_images)
+
+# ---- the fuzz harness without libFuzzer: past findings and deterministic random inputs -----------
+add_executable(ld_capi_fuzz_replay ${LD_CAPI_SRC_DIR}/fuzz/fuzz_capi.c ${LD_CAPI_TEST_DIR}/fuzz_replay.c)
+set_target_properties(ld_capi_fuzz_replay PROPERTIES C_STANDARD 99 LINKER_LANGUAGE C)
+target_link_libraries(ld_capi_fuzz_replay PRIVATE ld_c m)
+file(GLOB LD_CAPI_FUZZ_REGRESSIONS ${LD_CAPI_SRC_DIR}/fuzz/regressions/*)
+add_test(NAME capi_fuzz_replay
+  COMMAND ld_capi_fuzz_replay -n 300 -pack ${LD_CAPI_SRC_DIR}/fuzz/seeds.bin ${LD_CAPI_FUZZ_REGRESSIONS})
+set_tests_properties(capi_fuzz_replay PROPERTIES LABELS capi TIMEOUT 600 ENVIRONMENT "OPENCV_FOR_THREADS_NUM=1")

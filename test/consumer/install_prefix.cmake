@@ -1,0 +1,22 @@
+# cmake -DBUILD=<ld build dir> -DPREFIX=<scratch prefix> -P install_prefix.cmake
+# Installs everything ld installs into PREFIX (emptied first) and checks the files a user needs.
+file(REMOVE_RECURSE ${PREFIX})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${PREFIX} RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "cmake --install ${BUILD} --prefix ${PREFIX} failed")
+endif()
+file(GLOB_RECURSE config ${PREFIX}/*/ldConfig.cmake)
+file(GLOB_RECURSE pc ${PREFIX}/*/pkgconfig/ld.pc)
+file(GLOB_RECURSE lib ${PREFIX}/*/libopencv_ld.*)
+foreach(what config pc lib)
+  if(NOT ${what})
+    message(FATAL_ERROR "no ${what} installed under ${PREFIX}")
+  endif()
+endforeach()
+foreach(f include/opencv2/ld.hpp include/opencv2/ld/estimation.hpp include/opencv2/ld/joint_estimation.hpp
+          include/opencv2/ld/division_model.hpp include/opencv2/ld/opencv_export.hpp)
+  if(NOT EXISTS ${PREFIX}/${f})
+    message(FATAL_ERROR "${f} was not installed")
+  endif()
+endforeach()
+message(STATUS "installed: ${config}; ${pc}; ${lib}")
