@@ -68,7 +68,8 @@ input, with a message that names the problem.
 CV_EXPORTS DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& params = EstimationParams(),
                                                EstimationReport* report = nullptr);
 
-//! @overload for the Python bindings: the report is returned.
+/** @overload
+For the Python bindings: the report is returned. */
 CV_EXPORTS_W DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& params,
                                                  CV_OUT EstimationReport& report);
 
