@@ -51,6 +51,8 @@ if(LD_BUILD_TESTS)
   file(GLOB LD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(ld_test_module ${LD_TEST_SOURCES})
   target_include_directories(ld_test_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  # test_data.hpp resolves a relative LD_TEST_DATA (CI: ../shared/data) against the project root
+  target_compile_definitions(ld_test_module PRIVATE LD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ld_test_module PRIVATE ld opencv_imgcodecs GTest::gtest)
   include(GoogleTest)
   gtest_discover_tests(ld_test_module DISCOVERY_TIMEOUT 60)

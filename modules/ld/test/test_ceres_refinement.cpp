@@ -1,6 +1,7 @@
 // Stage 3 with Ceres: the cross-check of Newton, the distortion centre and k2, the refusal of
 // folding models, and the behaviour of a build without Ceres.
 #include <gtest/gtest.h>
+#include "test_data.hpp"
 #include "opencv2/ld.hpp"
 #include <opencv2/imgcodecs.hpp>
 
@@ -286,12 +287,9 @@ TEST(CeresRefinement, RefusesAFoldingStartAndUnknownKinds)
 TEST(CeresRefinement, CrossCheckAgreesOnBuilding)
 {
     LD_SKIP_WITHOUT_CERES();
-    const char* dir = std::getenv("LD_TEST_DATA");
-    if (!dir || !*dir)
-        GTEST_SKIP() << "LD_TEST_DATA is not set: the building.png cross-check needs the real photographs";
-    const Mat img = imread(std::string(dir) + "/building.png");
+    const Mat img = ld_test::loadTestImage("building.png", IMREAD_COLOR);
     if (img.empty())
-        GTEST_SKIP() << "LD_TEST_DATA has no readable building.png: " << dir;
+        GTEST_SKIP() << "LD_TEST_DATA is not set or has no building.png: the cross-check needs the real photograph";
     EstimationParams params;
     params.refineMethod = REFINE_BOTH;
     EstimationReport r;

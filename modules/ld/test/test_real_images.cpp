@@ -2,22 +2,14 @@
 #include <gtest/gtest.h>
 #include "opencv2/ld.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-
-#include <cstdlib>
+#include "test_data.hpp"
 
 namespace {
 
 using namespace cv;
 using namespace cv::ld;
 
-Mat loadTestImage(const std::string& name)
-{
-    const char* dir = std::getenv("LD_TEST_DATA");
-    if (!dir || !*dir)
-        return Mat();
-    return imread(std::string(dir) + "/" + name, IMREAD_UNCHANGED);
-}
+using ld_test::loadTestImage;
 
 TEST(RealImages, Building)
 {
