@@ -33,7 +33,17 @@ Mat toGrayFloat(InputArray image, const char* argName)
     else
         gray = src;
     Mat out;
-    gray.convertTo(out, CV_32F);
+    if (depth == CV_32F)
+    {
+        // Percentile thresholds and orientations do not depend on the scale of the grey levels,
+        // but finite values near FLT_MAX overflow the gradient; bring them to [-1, 1] first.
+        double lo = 0, hi = 0;
+        minMaxLoc(gray, &lo, &hi);
+        const double peak = std::max(std::abs(lo), std::abs(hi));
+        gray.convertTo(out, CV_32F, peak > 1.0 ? 1.0 / peak : 1.0);
+    }
+    else
+        gray.convertTo(out, CV_32F);
     return out;
 }
 

@@ -48,6 +48,9 @@ double RadialInverseTable::operator()(double rHat) const
 
 namespace {
 
+//! Cap on the size of the inverse table of a map (see initUndistortDivisionMap).
+const double kMaxTableEntries = 1 << 20;
+
 void checkModel(const DivisionModel& model, Size imageSize)
 {
     if (imageSize.width <= 0 || imageSize.height <= 0)
@@ -158,9 +161,13 @@ void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1
         for (int cx = 0; cx < 2; ++cx)
             maxRel = std::max(maxRel, std::hypot(relX0 + scale * cx * (out.width - 1),
                                                  relY0 + scale * cy * (out.height - 1)));
-    // Step 0.5 px keeps the linear interpolation error far below 1e-3 px for any p the Hough
-    // space allows; the table costs microseconds.
-    const RadialInverseTable table(model, maxRel, 0.5);
+    // Step 0.5 px (or half an output pixel when the framing zooms out) keeps the interpolation
+    // error far below 1e-3 px; the table costs microseconds. A framing that reaches far out
+    // (a model close to its pole, alpha = 1) would need millions of entries, so the step grows
+    // to cap the table; where that makes interpolation too coarse, RadialInverseTable solves
+    // Equation 13 exactly instead.
+    const double inverseStep = std::max({ 0.5, 0.5 * scale, maxRel / kMaxTableEntries });
+    const RadialInverseTable table(model, maxRel, inverseStep);
 
     const double cxs = model.center.x, cys = model.center.y;
     const float outside = -(float)(imageSize.width + imageSize.height);
