@@ -127,3 +127,48 @@ TEST(BadInput, StageFunctions)
 }
 
 } // namespace
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+// Found by the C API fuzzer: finite float pixels near FLT_MAX overflowed the gradient norm and
+// the percentile histogram was indexed with NaN.
+TEST(BadInput, FloatImageNearFltMaxDoesNotOverflow)
+{
+    Mat img(16, 16, CV_32F, Scalar(0));
+    img.colRange(8, 16).setTo(3e38f);
+    std::vector<Point2f> pts;
+    std::vector<float> ori;
+    detectOrientedEdges(img, pts, ori);
+    ASSERT_FALSE(pts.empty()); // the step edge at x = 7.5 is found like any other
+    for (const Point2f& q : pts)
+        EXPECT_NEAR(q.x, 7.5, 1.0);
+}
+
+// A framing that reaches far out (model near its pole, alpha = 1) must not build a huge table.
+TEST(BadInput, FarReachingFramingStaysSmallAndCorrect)
+{
+    const Size size(64, 64);
+    const double r = maxRadius(size, imageCenter(size));
+    const DivisionModel m(0.999 / (r * r), imageCenter(size));
+    Mat mx, my;
+    const int64 t0 = getTickCount();
+    initUndistortDivisionMap(m, size, CV_32FC1, mx, my, 1.0);
+    EXPECT_LT((getTickCount() - t0) / getTickFrequency(), 1.0);
+    // every valid map entry lands on the distorted position of its corrected point
+    const Matx33d H = getUndistortedFraming(m, size, 1.0);
+    for (int y = 0; y < size.height; y += 9)
+        for (int x = 0; x < size.width; x += 9)
+        {
+            if (mx.at<float>(y, x) < 0)
+                continue;
+            const Point2d u((x - H(0, 2)) / H(0, 0), (y - H(1, 2)) / H(1, 1));
+            const Point2d d = m.distortPoint(u);
+            EXPECT_NEAR(mx.at<float>(y, x), d.x, 1e-2);
+            EXPECT_NEAR(my.at<float>(y, x), d.y, 1e-2);
+        }
+}
+
+} // namespace
