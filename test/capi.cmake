@@ -76,6 +76,19 @@ target_link_libraries(ld_capi_test_threads PRIVATE ld_c ld opencv_imgcodecs GTes
 gtest_discover_tests(ld_capi_test_threads TEST_PREFIX capi_threads. PROPERTIES LABELS capi TIMEOUT 600
                      DISCOVERY_TIMEOUT 60)
 
+# With LD_SANITIZE, libld_c.so needs the sanitizer runtimes loaded first in interpreters and Go
+# binaries, which are not built with them; their own allocations are not ours to leak-check.
+set(LD_CAPI_FFI_ENV "")
+set(LD_CAPI_SAN_FLAGS "")  # programs linked by hand against a sanitized libld_c need the runtimes
+if(LD_SANITIZE)
+  set(LD_CAPI_SAN_FLAGS "-fsanitize=address,undefined")
+endif()
+if(LD_SANITIZE AND CMAKE_C_COMPILER_ID STREQUAL "GNU")
+  execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(LD_CAPI_FFI_ENV "LD_PRELOAD=${asan}:${ubsan}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # ---- Python: the ldcorrect package (ctypes, no compile step) under pytest ------------------------
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
@@ -84,7 +97,7 @@ if(Python3_Interpreter_FOUND)
             --basetemp=${LD_CAPI_WORK}/pytest
     WORKING_DIRECTORY ${LD_CAPI_SRC_DIR}/python)
   set_tests_properties(capi_python PROPERTIES LABELS capi TIMEOUT 600 SKIP_RETURN_CODE 77
-    ENVIRONMENT "LD_C_LIBRARY=$<TARGET_FILE:ld_c>;PYTHONPATH=${LD_CAPI_SRC_DIR}/python;PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "LD_C_LIBRARY=$<TARGET_FILE:ld_c>;PYTHONPATH=${LD_CAPI_SRC_DIR}/python;PYTHONDONTWRITEBYTECODE=1;${LD_CAPI_FFI_ENV}")
 endif()
 
 # ---- Go: the cgo binding (capi/go/ld) under go test, and the example program end to end ----------
@@ -98,7 +111,7 @@ if(LD_GO_EXECUTABLE)
     "CGO_LDFLAGS=-L$<TARGET_FILE_DIR:ld_c> -Wl,-rpath,$<TARGET_FILE_DIR:ld_c>"
     "LD_LIBRARY_PATH=$<TARGET_FILE_DIR:ld_c>"
     "GOCACHE=${LD_GO_WORK}/cache" "GOPATH=${LD_GO_WORK}/path" "GOMODCACHE=${LD_GO_WORK}/path/pkg/mod"
-    "GOPROXY=off" "GOTOOLCHAIN=local" "GOFLAGS=-buildvcs=false" "GOTELEMETRY=off" "GOENV=off")
+    "GOPROXY=off" "GOTOOLCHAIN=local" "GOFLAGS=-buildvcs=false" "GOTELEMETRY=off" "GOENV=off" ${LD_CAPI_FFI_ENV})
   add_test(NAME capi_go_test COMMAND ${LD_GO_EXECUTABLE} test -count=1 ./...
            WORKING_DIRECTORY ${LD_CAPI_SRC_DIR}/go)
   add_test(NAME capi_go_build COMMAND ${LD_GO_EXECUTABLE} build -o ${LD_GO_WORK}/ldcorrect-go ./example
@@ -119,14 +132,15 @@ endif()
 # ---- install rules and pkg-config: a C program built against the installed C API ---------------
 add_test(NAME capi_install
   COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${LD_CAPI_WORK}/install-check
-          -DCC=${CMAKE_C_COMPILER} -DSRC=${LD_CAPI_TEST_DIR}/installed_smoke.c -P ${LD_CAPI_TEST_DIR}/check_install.cmake)
+          -DCC=${CMAKE_C_COMPILER} -DSRC=${LD_CAPI_TEST_DIR}/installed_smoke.c "-DEXTRA=${LD_CAPI_SAN_FLAGS}"
+          -P ${LD_CAPI_TEST_DIR}/check_install.cmake)
 set_tests_properties(capi_install PROPERTIES LABELS capi TIMEOUT 300)
 
 # ---- the examples of doc/capi.md build and run ----------------------------------------------------
 add_test(NAME capi_doc_example_c
   COMMAND ${CMAKE_COMMAND} -DDOC=${PROJECT_SOURCE_DIR}/doc/capi.md -DWORK=${LD_CAPI_WORK}/doc
           -DCC=${CMAKE_C_COMPILER} -DINCLUDE=${LD_CAPI_SRC_DIR}/include -DLIBDIR=$<TARGET_FILE_DIR:ld_c>
-          -DIMAGE=${LD_CAPI_WORK}/scene_p1.pgm -P ${LD_CAPI_TEST_DIR}/run_doc_example.cmake)
+          -DIMAGE=${LD_CAPI_WORK}/scene_p1.pgm "-DEXTRA=${LD_CAPI_SAN_FLAGS}" -P ${LD_CAPI_TEST_DIR}/run_doc_example.cmake)
 set_tests_properties(capi_doc_example_c PROPERTIES LABELS capi TIMEOUT 300 FIXTURES_REQUIRED capi_images)
 
 # ---- the fuzz harness without libFuzzer: past findings and deterministic random inputs -----------

@@ -37,7 +37,8 @@ else()
   set(flags -I${prefix}/include -L${libdir} -lld_c)
 endif()
 message(STATUS "ld-c flags: ${flags}")
-execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -pedantic -Werror ${SRC} ${flags} -lm -Wl,-rpath,${libdir}
+separate_arguments(extra UNIX_COMMAND "${EXTRA}")
+execute_process(COMMAND ${CC} ${extra} -std=c99 -Wall -Wextra -pedantic -Werror ${SRC} ${flags} -lm -Wl,-rpath,${libdir}
                         -o ${WORK}/installed_smoke RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "cannot build a C program against the installed ld-c")

@@ -12,7 +12,8 @@ string(FIND "${rest}" "```" end)
 string(SUBSTRING "${rest}" 0 ${end} code)
 file(MAKE_DIRECTORY ${WORK})
 file(WRITE ${WORK}/doc_example.c "${code}")
-execute_process(COMMAND ${CC} -std=c99 -Wall -Wextra -pedantic -Werror ${WORK}/doc_example.c -I${INCLUDE}
+separate_arguments(extra UNIX_COMMAND "${EXTRA}")
+execute_process(COMMAND ${CC} ${extra} -std=c99 -Wall -Wextra -pedantic -Werror ${WORK}/doc_example.c -I${INCLUDE}
                         -L${LIBDIR} -lld_c -lm -Wl,-rpath,${LIBDIR} -o ${WORK}/doc_example RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the C example of ${DOC} does not build")

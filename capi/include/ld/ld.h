@@ -244,7 +244,8 @@ typedef struct ld_result ld_result;
  *
  * @param image  the photograph (1, 3 or 4 channels of 8U, 16U or 32F), at least 8x8.
  * @param params NULL for the defaults.
- * @param model  optional (NULL): receives the model, centred on the image centre, and its p.
+ * @param model  optional (NULL): receives the model and its p; its centre is the image centre
+ *               unless params->model estimates the centre too.
  * @param report optional: receives the figures. On LD_ERROR_NO_LINES it is filled as far as the
  *               estimate went (lines_found = 0, num_edge_points, p0, ...).
  * @param result optional: receives a handle with the lines and the score curve; NULL on failure.

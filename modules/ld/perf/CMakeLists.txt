@@ -12,3 +12,8 @@ add_executable(ld_perf ${LD_PERF_SOURCES})
 target_include_directories(ld_perf PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ld_perf PRIVATE ld opencv_imgcodecs benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(ld_perf PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# The benchmarks' scene as an image file, for the peak-memory measurements of run_benchmarks.sh.
+add_executable(ld_perf_scene ${CMAKE_CURRENT_SOURCE_DIR}/tools/ld_perf_scene.cpp)
+target_link_libraries(ld_perf_scene PRIVATE ld opencv_imgcodecs)
+set_target_properties(ld_perf_scene PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

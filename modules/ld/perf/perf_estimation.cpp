@@ -6,6 +6,8 @@
 //   LD_TEST_DATA=/path/to/data build/bin/ld_perf --benchmark_filter='Estimate/'
 #include "perf_common.hpp"
 
+#include <map>
+
 namespace {
 
 using namespace cv;
@@ -62,6 +64,20 @@ void BM_Stage2_HoughExhaustive(benchmark::State& state) { hough(state, false); }
 BENCHMARK(BM_Stage2_HoughFast)->Apply(imageArgs);
 BENCHMARK(BM_Stage2_HoughExhaustive)->Apply(imageArgs);
 
+//! Stage 2a's result for an image, made once (with the coarse-to-fine search: the same p0 and
+//! lines as the exhaustive one, in a fraction of the time).
+const HoughResult& houghFor(int arg, Size size)
+{
+    static std::map<int, HoughResult> cache;
+    auto it = cache.find(arg);
+    if (it != cache.end())
+        return it->second;
+    const ld_perf::Edges& e = ld_perf::edgesFor(arg);
+    EstimationParams params;
+    params.fastSearch = true;
+    return cache.emplace(arg, houghDivisionLines(e.points, e.orientations, size, params)).first->second;
+}
+
 // Stage 2b: association of the edge points to the Hough lines at p0.
 void BM_Stage2_Association(benchmark::State& state)
 {
@@ -71,7 +87,7 @@ void BM_Stage2_Association(benchmark::State& state)
         return;
     const ld_perf::Edges& e = ld_perf::edgesFor(arg);
     const EstimationParams params;
-    const HoughResult h = houghDivisionLines(e.points, e.orientations, image.size(), params);
+    const HoughResult& h = houghFor(arg, image.size());
     const DivisionModel model = DivisionModel::fromP(h.p0, image.size());
     std::vector<DetectedLine> lines;
     for (auto _ : state)
@@ -91,7 +107,7 @@ void BM_Stage3_NewtonRound(benchmark::State& state)
         return;
     const ld_perf::Edges& e = ld_perf::edgesFor(arg);
     const EstimationParams params;
-    const HoughResult h = houghDivisionLines(e.points, e.orientations, image.size(), params);
+    const HoughResult& h = houghFor(arg, image.size());
     const DivisionModel model = DivisionModel::fromP(h.p0, image.size());
     const std::vector<DetectedLine> lines = associateEdgePoints(e.points, e.orientations, model, h.lines, params);
     const Point2d c = imageCenter(image.size());
@@ -135,7 +151,9 @@ void estimate(benchmark::State& state, bool fast)
     state.counters["p"] = rep.p;
     state.counters["lines"] = rep.numLines;
 }
-void BM_Estimate(benchmark::State& state) { estimate(state, EstimationParams().fastSearch); }
+// BM_Estimate: the coarse-to-fine search of p (fastSearch); BM_EstimateExhaustive: every p of the
+// grid, the default of EstimationParams (the paper's Algorithm 1).
+void BM_Estimate(benchmark::State& state) { estimate(state, true); }
 void BM_EstimateExhaustive(benchmark::State& state) { estimate(state, false); }
 BENCHMARK(BM_Estimate)->Apply(imageArgs);
 BENCHMARK(BM_EstimateExhaustive)->Apply(imageArgs);

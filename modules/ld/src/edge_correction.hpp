@@ -36,13 +36,17 @@ inline CenteredEdges centerEdges(const std::vector<Point2f>& points, const std::
     CenteredEdges e;
     const size_t n = points.size();
     e.ux.resize(n); e.uy.resize(n); e.nx.resize(n); e.ny.resize(n);
-    for (size_t i = 0; i < n; ++i)
-    {
-        e.ux[i] = (float)(points[i].x - center.x);
-        e.uy[i] = (float)(points[i].y - center.y);
-        e.nx[i] = std::cos(orientations[i]);
-        e.ny[i] = std::sin(orientations[i]);
-    }
+    // Two transcendental functions a point: in parallel stripes for the millions of a large image.
+    const int stripes = (int)std::max<size_t>(1, std::min<size_t>((size_t)getNumThreads(), n / 16384));
+    parallel_for_(Range(0, stripes), [&](const Range& r) {
+        for (size_t i = n * r.start / stripes; i < n * r.end / stripes; ++i)
+        {
+            e.ux[i] = (float)(points[i].x - center.x);
+            e.uy[i] = (float)(points[i].y - center.y);
+            e.nx[i] = std::cos(orientations[i]);
+            e.ny[i] = std::sin(orientations[i]);
+        }
+    }, (double)stripes);
     return e;
 }
 
@@ -143,16 +147,11 @@ inline v_float32x4 foldedAtan2Poly(v_float32x4 y, v_float32x4 x)
 }
 #endif
 
-/** The voting's correction for a one-parameter model (k2 = 0): the arithmetic of correctEdges for
-the positions (bit for bit), foldedAtan2Poly for the orientation. @p out's arrays are padded with
-@p pad entries past n (position 0, angle far outside [0, pi)) so that vector loops can read whole
-registers at the end. Returns the largest corrected radius. */
-inline float correctEdgesForVoting(const CenteredEdges& in, double k1, size_t pad, CorrectedEdges& out)
+/** The voting's correction for a one-parameter model (k2 = 0) of the points [begin, end): the
+arithmetic of correctEdges for the positions (bit for bit), foldedAtan2Poly for the orientation.
+@p out's arrays must hold them. Returns the largest squared corrected radius among them. */
+inline float correctRangeForVoting(const CenteredEdges& in, double k1, size_t begin, size_t end, CorrectedEdges& out)
 {
-    const size_t n = in.size();
-    out.x.resize(n + pad);
-    out.y.resize(n + pad);
-    out.angle.resize(n + pad);
     const float fk1 = (float)k1;
     const float mk = -(2.f * fk1); // -(2 k1 + 4 k2 r^2) with k2 = 0, as correctedOrientation rounds it
     const float* ux = in.ux.data();
@@ -163,11 +162,11 @@ inline float correctEdgesForVoting(const CenteredEdges& in, double k1, size_t pa
     float* oy = out.y.data();
     float* oa = out.angle.data();
     float maxR2 = 0.f;
-    size_t i = 0;
+    size_t i = begin;
 #if CV_SIMD128
     const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vmk = v_setall_f32(mk);
     v_float32x4 vmax = v_setzero_f32();
-    for (; i + 4 <= n; i += 4)
+    for (; i + 4 <= end; i += 4)
     {
         const v_float32x4 x = v_load(ux + i), y = v_load(uy + i), cx = v_load(nx + i), cy = v_load(ny + i);
         const v_float32x4 r2 = x * x + y * y;
@@ -182,7 +181,7 @@ inline float correctEdgesForVoting(const CenteredEdges& in, double k1, size_t pa
     }
     maxR2 = v_reduce_max(vmax);
 #endif
-    for (; i < n; ++i)
+    for (; i < end; ++i)
     {
         const float x = ux[i], y = uy[i];
         const float r2 = x * x + y * y;
@@ -195,12 +194,7 @@ inline float correctEdgesForVoting(const CenteredEdges& in, double k1, size_t pa
         const float mu = mk * g * ut;
         oa[i] = foldedAtan2Poly(ny[i] - mu * x, nx[i] + mu * y);
     }
-    for (size_t k = n; k < n + pad; ++k)
-    {
-        ox[k] = oy[k] = 0.f;
-        oa[k] = 1e6f;
-    }
-    return std::sqrt(maxR2);
+    return maxR2;
 }
 
 //! Difference of two line orientations in [0, pi), modulo pi, in [0, pi/2].

@@ -28,39 +28,81 @@ HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double m
 
 HoughAccumulator::HoughAccumulator(const HoughGeometry& geometry) : g_(geometry) {}
 
-void HoughAccumulator::sortByAngle(size_t n)
+/* The points corrected with k1 and sorted by angle bin (a counting sort, stable: within a bin
+the points keep their order), in stripes of points done in parallel: each stripe counts its own
+bins, takes its offsets in each bin after the stripes before it, and places its points there,
+which is the order of the serial sort. Returns the largest corrected radius. */
+float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
 {
+    const size_t n = edges.size();
     const int rows = g_.rows;
     const double step = g_.angleStep;
+    corrected_.resize(n);
     bin_.resize(n);
-    binStart_.assign(rows + 1, 0);
-    const float* angle = corrected_.angle.data();
-    for (size_t i = 0; i < n; ++i)
-    {
-        int b = (int)(angle[i] / step + 0.5);
-        if (b >= rows)
-            b -= rows;
-        bin_[i] = b;
-        ++binStart_[b + 1];
-    }
-    for (int b = 0; b < rows; ++b)
-        binStart_[b + 1] += binStart_[b];
     sx_.resize(n + kPad);
     sy_.resize(n + kPad);
     sangle_.resize(n + kPad);
-    fill_.assign(binStart_.begin(), binStart_.end() - 1);
-    for (size_t i = 0; i < n; ++i)
+    const int stripes = (int)std::max<size_t>(1, std::min<size_t>((size_t)getNumThreads(), n / 16384));
+    stripeCounts_.assign((size_t)stripes * rows, 0);
+    std::vector<float> maxR2(stripes, 0.f);
+    auto stripeRange = [&](int t, size_t& begin, size_t& end) {
+        begin = n * t / stripes;
+        end = n * (t + 1) / stripes;
+    };
+    parallel_for_(Range(0, stripes), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            size_t begin, end;
+            stripeRange(t, begin, end);
+            maxR2[t] = correctRangeForVoting(edges, k1, begin, end, corrected_);
+            int* counts = stripeCounts_.data() + (size_t)t * rows;
+            const float* angle = corrected_.angle.data();
+            for (size_t i = begin; i < end; ++i)
+            {
+                int b = (int)(angle[i] / step + 0.5);
+                if (b >= rows)
+                    b -= rows;
+                bin_[i] = b;
+                ++counts[b];
+            }
+        }
+    }, (double)stripes);
+    // Bin b starts after the smaller bins; within it, stripe t after the stripes before it.
+    binStart_.assign(rows + 1, 0);
+    int total = 0;
+    for (int b = 0; b < rows; ++b)
     {
-        const int k = fill_[bin_[i]]++;
-        sx_[k] = corrected_.x[i];
-        sy_[k] = corrected_.y[i];
-        sangle_[k] = angle[i];
+        binStart_[b] = total;
+        for (int t = 0; t < stripes; ++t)
+        {
+            int& c = stripeCounts_[(size_t)t * rows + b];
+            const int count = c;
+            c = total;
+            total += count;
+        }
     }
+    binStart_[rows] = total;
+    parallel_for_(Range(0, stripes), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            size_t begin, end;
+            stripeRange(t, begin, end);
+            int* next = stripeCounts_.data() + (size_t)t * rows;
+            for (size_t i = begin; i < end; ++i)
+            {
+                const int k = next[bin_[i]]++;
+                sx_[k] = corrected_.x[i];
+                sy_[k] = corrected_.y[i];
+                sangle_[k] = corrected_.angle[i];
+            }
+        }
+    }, (double)stripes);
     for (size_t k = n; k < n + kPad; ++k)
     {
         sx_[k] = sy_[k] = 0.f;
         sangle_[k] = 1e6f;
     }
+    return std::sqrt(*std::max_element(maxR2.begin(), maxR2.end()));
 }
 
 /* The votes of the sorted points [begin, end) for the row of angle beta. Vector and scalar paths
@@ -177,23 +219,267 @@ void HoughAccumulator::voteRange(int begin, int end, float c, float s, float bet
     hiOut = hi;
 }
 
-void HoughAccumulator::voteRow(int row, float* plane, int& lo, int& hi) const
+/* Stage A of the bounded vote: the cell and position within it of every point of the band (as
+voteRange computes them), stored in point order, and the count of points per nearest cell. A
+lane outside the band stores deadCell() and adds 0 to its count. */
+int HoughAccumulator::locateRange(Worker& w, int begin, int end, float c, float s, float beta, int m, int& loOut,
+                                  int& hiOut) const
+{
+    int lo = loOut, hi = hiOut;
+    const float maxAngle = (float)g_.maxAngle + 1e-6f;
+    const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
+    const float invStep = (float)(1.0 / g_.distanceStep);
+    const float offset = (float)halfCells_;
+    const float* sx = sx_.data();
+    const float* sy = sy_.data();
+    const float* sa = sangle_.data();
+    int* pd = w.pairCell.data();
+    float* pf = w.pairFrac.data();
+    ushort* counts = w.counts.data();
+    const int dead = deadCell();
+    int k = begin;
+#if CV_SIMD128
+    const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vbeta = v_setall_f32(beta);
+    const v_float32x4 vmaxAngle = v_setall_f32(maxAngle), vhalfPi = v_setall_f32(halfPi), vpi = v_setall_f32(pi);
+    const v_float32x4 vinvStep = v_setall_f32(invStep), voffset = v_setall_f32(offset);
+    const v_float32x4 zero = v_setzero_f32();
+    const v_int32x4 lane(0, 1, 2, 3), vdead = v_setall_s32(dead);
+    v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
+    const bool wraps = beta - (float)((g_.bandBins + 1) * g_.angleStep) < 0.f ||
+                       beta + (float)((g_.bandBins + 1) * g_.angleStep) > pi;
+    for (; k < end; k += 4)
+    {
+        v_float32x4 diff = v_load(sa + k) - vbeta;
+        if (wraps)
+        {
+            diff = v_select(diff > vhalfPi, diff - vpi, diff);
+            diff = v_select(diff < zero - vhalfPi, diff + vpi, diff);
+        }
+        v_float32x4 inside = v_abs(diff) <= vmaxAngle;
+        if (k + 4 > end)
+            inside = inside & v_reinterpret_as_f32(v_setall_s32(end - k) > lane);
+        if (!v_check_any(inside))
+            continue;
+        const v_float32x4 cellPos = (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+        const v_int32x4 d0 = v_floor(cellPos);
+        const v_int32x4 in = v_reinterpret_as_s32(inside);
+        vlo = v_min(vlo, v_select(in, d0, vlo));
+        vhi = v_max(vhi, v_select(in, d0, vhi));
+        const v_int32x4 vcell = v_select(in, d0, vdead);
+        v_store(pd + m, vcell);
+        v_store(pf + m, cellPos - v_cvt_f32(d0));
+        // Lanes outside the band count at the dead cell, whose count is never read: no masking.
+        // 16-bit integer counts: an integer add is a third of the latency of a float one in the
+        // chain of read-modify-writes the points of one line make on their cell, and half the
+        // bytes of an int keep the row's working set in L1 with the plane row.
+        ++counts[v_extract_n<0>(vcell)];
+        ++counts[v_extract_n<1>(vcell)];
+        ++counts[v_extract_n<2>(vcell)];
+        ++counts[v_extract_n<3>(vcell)];
+        m += 4;
+    }
+    lo = v_reduce_min(vlo) - 2;
+    hi = v_reduce_max(vhi) + 2;
+#endif
+    for (; k < end; ++k)
+    {
+        float diff = sa[k] - beta;
+        if (diff > halfPi) diff -= pi;
+        if (diff < -halfPi) diff += pi;
+        if (std::abs(diff) > maxAngle)
+            continue;
+        const float cellPos = -(c * sx[k] + s * sy[k]) * invStep + offset;
+        const int d0 = (int)std::floor(cellPos);
+        pd[m] = d0;
+        pf[m] = cellPos - d0;
+        ++m;
+        ++counts[d0];
+        lo = std::min(lo, d0 - 2);
+        hi = std::max(hi, d0 + 2);
+    }
+    loOut = lo;
+    hiOut = hi;
+    return m;
+}
+
+/* Stage B: which cells may reach the threshold. A point adds to the cells d0 - 2 ... d0 + 2 of its
+nearest cell d0 at most 1/(1 + 2s), 1/(1 + s), 1, 1, 1/(1 + s) (s the distance step; the weights of
+Algorithm 1 at the worst position in the cell), so the counts bound every cell's votes. The
+threshold is lowered by the rounding the float sums of the exact votes can accumulate (relative
+1.2e-7 per term, at most `pairs` terms) and by 1e-3. hot[d] says that one of d - 2 ... d + 2 may
+reach it: the points of nearest cell d must then vote exactly. The counts are cleared. */
+void HoughAccumulator::markHot(Worker& w, int lo, int hi, int pairs) const
+{
+    ushort* counts = w.counts.data();
+    uchar* reach = w.reach.data();
+    uchar* hot = w.hot.data();
+    const float s = (float)g_.distanceStep;
+    const float b1 = 1.f / (1.f + s), b2 = 1.f / (1.f + 2.f * s);
+    const double margin = std::max(1e-3, 1.2e-7 * pairs);
+    const float level = (float)((w.threshold - 1e-3) / (1.0 + margin));
+    // reach[c]: cell c (lo .. hi, the cells this row's points vote for) may reach the level. Its
+    // bound reads the counts at c - 2 .. c + 2, zero outside the nearest cells lo + 2 .. hi - 2.
+    int c = lo;
+#if CV_SIMD128
+    // The default distance step of 1 px makes 6 U(c) an integer, 6 (n(c) + n(c-1)) +
+    // 3 (n(c+1) + n(c-2)) + 2 n(c+2), summed eight cells at a time in 16 bits. The sums saturate,
+    // so a level of 65535 / 6 or more takes the float path below.
+    const float level6 = std::ceil(6.f * level);
+    if (s == 1.f && level6 < 65535.f)
+    {
+        const v_uint16x8 vlevel6 = v_setall_u16((ushort)std::max(0.f, level6));
+        const v_uint16x8 one = v_setall_u16(1);
+        for (; c + 16 <= hi + 1; c += 16)
+        {
+            v_uint16x8 r[2];
+            for (int h = 0; h < 2; ++h)
+            {
+                const int at = c + 8 * h;
+                const v_uint16x8 near = v_load(counts + at) + v_load(counts + at - 1);
+                const v_uint16x8 mid = v_load(counts + at + 1) + v_load(counts + at - 2);
+                const v_uint16x8 far = v_load(counts + at + 2);
+                const v_uint16x8 near3 = near + near + near;
+                const v_uint16x8 u6 = near3 + near3 + mid + mid + mid + far + far;
+                r[h] = (u6 >= vlevel6) & one;
+            }
+            v_store(reach + c, v_pack(r[0], r[1]));
+        }
+    }
+
+    const v_float32x4 vb1 = v_setall_f32(b1), vb2 = v_setall_f32(b2), vlevel = v_setall_f32(level);
+    auto counts4 = [&](int at) {
+        v_uint32x4 x, y;
+        v_expand(v_load_low(counts + at), x, y);
+        return v_reinterpret_as_s32(x);
+    };
+    auto reach4 = [&](int at) {
+        const v_float32x4 bound = v_cvt_f32(counts4(at) + counts4(at - 1)) +
+                                  vb1 * v_cvt_f32(counts4(at + 1) + counts4(at - 2)) + vb2 * v_cvt_f32(counts4(at + 2));
+        return v_reinterpret_as_u32(bound >= vlevel) & v_setall_u32(1);
+    };
+    for (; c + 16 <= hi + 1; c += 16)
+        v_store(reach + c, v_pack_b(reach4(c), reach4(c + 4), reach4(c + 8), reach4(c + 12)));
+#endif
+    for (; c <= hi; ++c)
+        reach[c] = (float)(counts[c] + counts[c - 1]) + b1 * (float)(counts[c + 1] + counts[c - 2]) +
+                       b2 * (float)counts[c + 2] >= level;
+    // hot[d] for the nearest cells d = lo + 2 .. hi - 2: one of d - 2 .. d + 2 may reach it.
+    int d = lo + 2;
+#if CV_SIMD128
+    for (; d + 16 <= hi - 1; d += 16)
+        v_store(hot + d, v_load(reach + d - 2) | v_load(reach + d - 1) | v_load(reach + d) | v_load(reach + d + 1) |
+                             v_load(reach + d + 2));
+#endif
+    for (; d <= hi - 2; ++d)
+        hot[d] = reach[d - 2] | reach[d - 1] | reach[d] | reach[d + 1] | reach[d + 2];
+    std::fill(counts + lo + 2, counts + hi - 1, (ushort)0);
+    counts[deadCell()] = 0;
+}
+
+/* Stage C: the exact votes of the points whose nearest cell is hot, in point order, with the
+operations of voteRange: every cell that may reach the threshold receives exactly the additions,
+in the same order, that the full vote gives it. The other cells receive part of theirs, so they
+stay below their bound, hence below the threshold. */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
+void HoughAccumulator::voteHot(Worker& w, int pairs, float* plane) const
+{
+    const int* pd = w.pairCell.data();
+    const float* pf = w.pairFrac.data();
+    const uchar* hot = w.hot.data();
+    const float step = (float)g_.distanceStep;
+    int q = 0;
+#if CV_SIMD128
+    const v_float32x4 vstep = v_setall_f32(step), one = v_setall_f32(1.f), two = v_setall_f32(2.f);
+    alignas(16) float wt[5][4];
+    for (; q + 4 <= pairs; q += 4)
+    {
+        const int bits = hot[pd[q]] | (hot[pd[q + 1]] << 1) | (hot[pd[q + 2]] << 2) | (hot[pd[q + 3]] << 3);
+        if (!bits)
+            continue;
+        const v_float32x4 frac = v_load(pf + q);
+        v_store_aligned(wt[0], one / (one + (two + frac) * vstep));
+        v_store_aligned(wt[1], one / (one + (one + frac) * vstep));
+        v_store_aligned(wt[2], one / (one + frac * vstep));
+        v_store_aligned(wt[3], one / (one + (one - frac) * vstep));
+        v_store_aligned(wt[4], one / (one + (two - frac) * vstep));
+        auto add = [&](int j) {
+            float* cell = plane + pd[q + j];
+            cell[-2] += wt[0][j];
+            cell[-1] += wt[1][j];
+            cell[0] += wt[2][j];
+            cell[1] += wt[3][j];
+            cell[2] += wt[4][j];
+        };
+        if (bits == 15)
+        {
+            add(0);
+            add(1);
+            add(2);
+            add(3);
+            continue;
+        }
+        for (int b = bits; b; b &= b - 1)
+            add(trailingZeros32((unsigned)b));
+    }
+#endif
+    for (; q < pairs; ++q)
+    {
+        if (!hot[pd[q]])
+            continue;
+        const float frac = pf[q];
+        float* cell = plane + pd[q];
+        cell[-2] += 1.f / (1.f + (2.f + frac) * step);
+        cell[-1] += 1.f / (1.f + (1.f + frac) * step);
+        cell[0] += 1.f / (1.f + frac * step);
+        cell[1] += 1.f / (1.f + (1.f - frac) * step);
+        cell[2] += 1.f / (1.f + (2.f - frac) * step);
+    }
+}
+
+/* One row of the plane. Without a threshold every point of the band votes (voteRange). With one,
+only the cells that can reach it need their exact votes, and most points have none near them:
+their weights (five divisions) and additions are skipped, at the cost of a first pass that only
+locates them (locateRange, markHot). Measured on building.png: a fifth to a third of the points
+of a row vote exactly. */
+void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const
 {
     const float c = g_.cosTable[row], s = g_.sinTable[row];
     const float beta = (float)(row * g_.angleStep);
     // The bins row - bandBins ... row + bandBins in that order, wrapped: at most three runs of
     // consecutive bins, each a contiguous range of the sorted points.
     const int rows = g_.rows, band = g_.bandBins;
-    int db = -band;
-    while (db <= band)
+    // Two runs at most: validate() keeps the band (2 max-angle / angle-step + 5 bins at most)
+    // under the 180 / angle-step rows, so it wraps at most once.
+    int runs[8][2];
+    int nruns = 0, bandPoints = 0;
+    for (int db = -band; db <= band && nruns < 8;)
     {
         int b = (row + db) % rows;
         if (b < 0)
             b += rows;
         const int len = std::min(band - db + 1, rows - b);
-        voteRange(binStart_[b], binStart_[b + len], c, s, beta, plane, lo, hi);
+        runs[nruns][0] = binStart_[b];
+        runs[nruns][1] = binStart_[b + len];
+        bandPoints += runs[nruns][1] - runs[nruns][0];
+        ++nruns;
         db += len;
     }
+    // A 16-bit count cannot overflow with fewer points than 65536 in the band.
+    if (w.threshold <= 0.f || bandPoints > 65535)
+    {
+        for (int r = 0; r < nruns; ++r)
+            voteRange(runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
+        return;
+    }
+    int pairs = 0;
+    for (int r = 0; r < nruns; ++r)
+        pairs = locateRange(w, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+    if (hi < lo)
+        return;
+    markHot(w, lo, hi, pairs);
+    voteHot(w, pairs, plane);
 }
 
 namespace {
@@ -321,16 +607,30 @@ votes two rows more than it owns: 2 / (rows / blocks) extra work. */
 void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
 {
     w.peaks.clear();
-    w.threshold = 0.f;
-    w.pruned = false;
-    if (w.rowStorage.size() < 3 * (size_t)cells_)
-        w.rowStorage.resize(3 * (size_t)cells_, 0.f);
-    float* buf[3] = { w.rowStorage.data(), w.rowStorage.data() + cells_, w.rowStorage.data() + 2 * cells_ };
+    // The buffers stay zero between votes (rows and counts are cleared where they were written),
+    // so growing them is all a larger plane needs.
+    if (w.rowStorage.size() < 3 * (size_t)stride_)
+        w.rowStorage.resize(3 * (size_t)stride_, 0.f);
+    if (w.counts.size() < (size_t)stride_)
+    {
+        w.counts.resize(stride_, 0);
+        w.reach.resize(stride_, 0);
+        w.hot.resize(stride_, 0);
+    }
+    const size_t maxPairs = sx_.size() + 4;
+    if (w.pairCell.size() < maxPairs)
+    {
+        w.pairCell.resize(maxPairs);
+        w.pairFrac.resize(maxPairs);
+    }
+    // The dead cell may have been a hot cell of a larger plane.
+    w.hot[deadCell()] = 0;
+    float* buf[3] = { w.rowStorage.data(), w.rowStorage.data() + stride_, w.rowStorage.data() + 2 * stride_ };
     int lo[3] = { cells_, cells_, cells_ }, hi[3] = { -1, -1, -1 };
     auto voteInto = [&](int slot, int row) {
         lo[slot] = cells_;
         hi[slot] = -1;
-        voteRow(row, buf[slot], lo[slot], hi[slot]);
+        voteRow(w, row, buf[slot], lo[slot], hi[slot]);
     };
     // The rows stay zero between votes: each is cleared over the cells it touched.
     auto clearSlot = [&](int slot) {
@@ -360,17 +660,21 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
         clearSlot(slot);
 }
 
-void HoughAccumulator::votePlane(size_t keep)
+void HoughAccumulator::votePlane(size_t keep, float threshold)
 {
     const int rows = g_.rows;
-    // Blocks of at least 64 rows keep the two extra rows of each under 3%.
-    const int blocks = std::max(1, std::min(getNumThreads(), rows / 64));
+    // Four blocks per thread, taken as they come: the strong lines of a photograph gather in a few
+    // rows (facades: near 0 and 90 degrees), which would leave a thread idle behind the other with
+    // one block each. Blocks of at least 64 rows keep the two extra rows of each under 3%.
+    const int blocks = std::max(1, std::min(4 * getNumThreads(), rows / 64));
     if ((int)workers_.size() < blocks)
         workers_.resize(blocks);
     parallel_for_(Range(0, blocks), [&](const Range& r) {
         for (int b = r.start; b < r.end; ++b)
         {
             workers_[b].keep = keep;
+            workers_[b].threshold = threshold;
+            workers_[b].pruned = threshold > 0.f;
             voteBlock(workers_[b], (int)((int64)rows * b / blocks), (int)((int64)rows * (b + 1) / blocks));
         }
     }, (double)blocks);
@@ -381,17 +685,17 @@ void HoughAccumulator::votePlane(size_t keep)
 }
 
 double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
-                              double minDistanceSep, std::vector<HoughPeak>& lines)
+                              double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint)
 {
     lines.clear();
     peaks_.clear();
     const size_t n = edges.size();
     if (n == 0)
         return 0.0;
-    const float maxRadius = correctEdgesForVoting(edges, k1, kPad, corrected_);
-    sortByAngle(n);
+    const float maxRadius = correctAndSort(edges, k1);
     halfCells_ = (int)std::ceil(maxRadius / g_.distanceStep) + 4;
     cells_ = 2 * halfCells_ + 1;
+    stride_ = cells_ + 8;
 
     /* A plane has some 1e5 local maxima and the selection reaches a few hundred of them, so each
     block keeps only the `keep` strongest it has seen (addPeak), which lets a row be skipped with
@@ -400,7 +704,10 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     greedy order never looks past it. Otherwise (fewer lines than N, or a selection that went
     deep), the plane is voted again keeping all. */
     const size_t keep = std::max<size_t>(1024, (size_t)maxLines * 64);
-    votePlane(keep);
+    /* The collection can also start at a threshold, the caller's hint, which lets voteRow skip
+    most exact votes. When the N-th line ends below it, the check below votes again in full: the
+    same lines either way. */
+    votePlane(keep, std::max(0.f, thresholdHint));
     lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
     bool pruned = false;
     float threshold = 0.f;
@@ -412,7 +719,8 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
         }
     if (pruned && !((int)lines.size() == maxLines && lines.back().votes >= threshold))
     {
-        votePlane(std::numeric_limits<size_t>::max() / 4);
+        ++fallbacks_;
+        votePlane(std::numeric_limits<size_t>::max() / 4, 0.f);
         lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
     }
     double score = 0.0;

@@ -56,43 +56,64 @@ public:
 
     /** Corrects @p edges with the one-parameter model k1 about their centre, votes them and
     returns the summed votes of the @p maxLines best local maxima that are not within
-    (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them, strongest first. */
+    (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them, strongest first.
+
+    @p thresholdHint, when positive, is a guess of votes the N-th line will have at least (from a
+    neighbouring p): the vote then skips the exact votes of the cells that cannot reach it, and if
+    the guess proves wrong the plane is voted again without it. The lines do not depend on it,
+    only the time does. */
     double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
-                std::vector<HoughPeak>& lines);
+                std::vector<HoughPeak>& lines, float thresholdHint = 0.f);
 
     int rows() const { return g_.rows; }
+    //! How many votes had to be redone without a threshold (for tests and benchmarks).
+    int fallbacks() const { return fallbacks_; }
     double angleOfRow(int row) const { return row * g_.angleStep; }
     double distanceOfCell(int cell) const { return (cell - halfCells_) * g_.distanceStep; }
 
 private:
-    //! What one block of rows needs: its three rows and the peaks found in it.
+    //! What one block of rows needs: its three rows, the peaks found in it, and the buffers of
+    //! the bounded vote (voteRow).
     struct Worker
     {
-        std::vector<float> rowStorage;  // three rows of cells_, all zero between votes
+        std::vector<float> rowStorage;  // three rows of stride_, all zero between votes
         std::vector<HoughPeak> peaks;
         size_t keep = 0;                // peaks kept by the pruning of addPeak
         float threshold = 0.f;          // weakest peak still collected
         bool pruned = false;            // some peak was dropped or not collected
+        std::vector<ushort> counts;         // per cell: points whose nearest cell it is
+        std::vector<uchar> reach;           // per cell: its bound reaches the threshold
+        std::vector<uchar> hot;             // per cell: a cell within 2 may reach the threshold
+        std::vector<int> pairCell;          // per point of the band: its cell, or deadCell()
+        std::vector<float> pairFrac;        // and its position within the cell
     };
 
-    void sortByAngle(size_t n);
+    float correctAndSort(const CenteredEdges& edges, double k1);
     void voteBlock(Worker& w, int firstRow, int endRow) const;
-    void voteRow(int row, float* plane, int& lo, int& hi) const;
+    void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
     void voteRange(int begin, int end, float c, float s, float beta, float* plane, int& lo, int& hi) const;
+    int locateRange(Worker& w, int begin, int end, float c, float s, float beta, int m, int& lo, int& hi) const;
+    void markHot(Worker& w, int lo, int hi, int pairs) const;
+    void voteHot(Worker& w, int pairs, float* plane) const;
+    //! A cell in the padding of a row, never hot: where the lanes of points outside the band go.
+    int deadCell() const { return cells_ + 2; }
     static void addPeak(Worker& w, float v, int row, int cell);
     void collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
                       bool nextFlipped, int lo, int hi) const;
-    void votePlane(size_t keep);
+    void votePlane(size_t keep, float threshold);
     std::vector<HoughPeak> selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep);
 
     const HoughGeometry& g_;
     int halfCells_ = 0;
     int cells_ = 0;
+    int stride_ = 0;              // floats per row: cells_ and a padding for deadCell()
+    int fallbacks_ = 0;           // votes done again in full (see vote())
 
     CorrectedEdges corrected_;
     std::vector<int> bin_;
     // points sorted by angle bin: bin b holds [binStart_[b], binStart_[b+1])
-    std::vector<int> binStart_, fill_;
+    std::vector<int> binStart_;
+    std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
     std::vector<float> sx_, sy_, sangle_;
     std::vector<Worker> workers_;
     int activeWorkers_ = 0;

@@ -15,15 +15,16 @@ of 467 synthetic scenes (facades, checkerboards, segments; 640x480 to 1920x1080;
    side of it, so no bound on the score between two scored values holds;
  - near its top the curve can dip by 0.1 and rise again (a coarse step may land on the wrong side
    of the dip), and for large p it flattens into a plateau where neighbours differ by under 1 %.
-Hence: coarse values 0.5 apart, a climb with halving steps from the best two coarse maxima, then
+Hence: coarse values 0.5 apart, a climb with halving steps from the best coarse maximum, then
 every grid value within 0.2 of the best, and every neighbour of a value within 2 % of it, until
 nothing changes. Measured: the exhaustive p0 on all 468 curves with 11.6 of 31 values scored on
-average (at most 18); dropping either final rule loses the exhaustive p0 on 1 to 4 of them. */
+average (at most 15; building.png 14); dropping either final rule loses the exhaustive p0 on 1 to
+4 of them, climbing from a second coarse maximum as well changes none. */
 const double kCoarseStep = 0.5;     // in p
 const double kNeighbourhood = 0.2;  // in p
 const double kPlateau = 0.02;       // relative score
 const double kCandidateMargin = 0.05;
-const int kCandidates = 2;
+const int kCandidates = 1;
 
 //! Index of the largest score among the scored ones; the first on ties, as the exhaustive loop.
 int bestScored(const std::vector<double>& scores)

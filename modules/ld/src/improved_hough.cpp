@@ -37,11 +37,12 @@ HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSiz
 }
 
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
-                std::vector<HoughLine>& lines)
+                std::vector<HoughLine>& lines, float thresholdHint)
 {
     const DivisionModel model = DivisionModel::fromPWithCenter(p, in.center, in.rMax);
     std::vector<HoughPeak> peaks;
-    const double score = acc.vote(in.centered, model.k1, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks);
+    const double score = acc.vote(in.centered, model.k1, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks,
+                                  thresholdHint);
     lines.clear();
     for (const HoughPeak& pk : peaks)
     {
@@ -74,15 +75,34 @@ double houghScoreAtP(InputArray points, InputArray orientations, Size imageSize,
 
 namespace {
 
+/* The votes of the N-th line at the nearest scored p, scaled by how far it is: a threshold the N-th
+line of grid index i very likely passes (HoughAccumulator::vote). It changes little over 0.1 of p
+(building.png: 60 to 63 over the whole grid) but up to 1.7 times over 0.5 near a sharp optimum
+(a rendered 24 MP facade: 746, then 451 at 1.5 of p further); 0 when no neighbour has N lines. */
+float thresholdHint(int i, const std::vector<double>& grid, const std::vector<double>& scores,
+                    const std::vector<std::vector<HoughLine>>& lines, int maxLines)
+{
+    int nearest = -1;
+    for (int j = 0; j < (int)grid.size(); ++j)
+        if (!std::isnan(scores[j]) && (nearest < 0 || std::abs(j - i) < std::abs(nearest - i)))
+            nearest = j;
+    if (nearest < 0 || (int)lines[nearest].size() < maxLines)
+        return 0.f;
+    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.45 : 0.3;
+    return (float)(factor * lines[nearest].back().votes);
+}
+
 /** Scores the given indices of the p grid, one p after the other: each vote spreads its rows over
 the threads (HoughAccumulator), which balances the load whatever the number of p (the cost of a
-p grows with p) and lets one accumulator's buffers serve every p. */
+p grows with p), lets one accumulator's buffers serve every p, and gives each p the threshold
+hint of the nearest p scored before it. */
 void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
                   const EstimationParams& params, detail::HoughAccumulator& acc, std::vector<double>& scores,
                   std::vector<std::vector<HoughLine>>& lines)
 {
     for (int i : indices)
-        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i]);
+        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i],
+                                     thresholdHint(i, grid, scores, lines, params.maxLines));
 }
 
 } // namespace

@@ -27,9 +27,10 @@ class HoughAccumulator;
 
 //! One slice of Algorithm 1: the score of p and its N best lines (image coordinates).
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines);
-//! The same with a caller's accumulator, whose buffers serve from one p to the next.
+//! The same with a caller's accumulator, whose buffers serve from one p to the next, and a
+//! threshold hint for it (HoughAccumulator::vote).
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
-                std::vector<HoughLine>& lines);
+                std::vector<HoughLine>& lines, float thresholdHint = 0.f);
 
 /** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
 wants scored (they land in scores / lines) and leaves the rest NaN. */

@@ -48,6 +48,19 @@ bool isSignificant(const DetectedLine& line, double density, double diagonal, do
     return extent >= kMinExtent * diagonal && std::log(tests) + logPoissonTail((double)line.points.size(), chance) < 0.0;
 }
 
+//! Index of the lowest set bit of a non-zero mask.
+inline int lowestBit(uint64 m)
+{
+#if defined(__GNUC__) || defined(__clang__)
+    return __builtin_ctzll(m);
+#else
+    int n = 0;
+    for (; !(m & 1); m >>= 1)
+        ++n;
+    return n;
+#endif
+}
+
 } // namespace
 
 std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orientations, const DivisionModel& model,
@@ -108,84 +121,104 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         // only, so that no point weighs twice in E(p) (Equation 11).
         int bestLine = -1;
         double bestDist = params.maxDistance;
-        for (size_t j = 0; j < nl; ++j)
-        {
-            if (j < 64 && !((candidates >> j) & 1))
-                continue;
+        auto test = [&](size_t j) {
             const double dist = std::abs(nx[j] * hx + ny[j] * hy + e[j]);
             if (dist > bestDist)
-                continue;
+                return;
             if (angle < 0.f)
                 angle = detail::correctedOrientation(ux, uy, std::cos(angles[i]), std::sin(angles[i]), r2, g, fk1, fk2);
             if (detail::orientationDistance(angle, lineAngle[j]) > maxAngle)
-                continue;
+                return;
             bestDist = dist;
             bestLine = (int)j;
+        };
+        if (nl <= 64)
+        {   // the candidate lines in increasing order, as the full loop meets them
+            for (uint64 m = candidates; m; m &= m - 1)
+                test((size_t)lowestBit(m));
         }
+        else
+            for (size_t j = 0; j < nl; ++j)
+                test(j);
         if (bestLine >= 0)
             members[bestLine].push_back((int)i);
     };
     const uint64 allLines = ~(uint64)0;
     const size_t n = pts.size();
-    size_t i = 0;
 #if CV_SIMD128
-    alignas(16) float bux[4], buy[4], br2[4], bg[4], bhx[4], bhy[4];
-    const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vk2 = v_setall_f32(fk2);
-    std::vector<v_float32x4> lnx(nl), lny(nl), le(nl);
-    for (size_t j = 0; j < nl; ++j)
+    // The corrected points as detail::correctEdges computes them (same float operations), padded
+    // to whole vectors with NaN, which no test accepts.
+    const size_t padded = (n + 3) & ~(size_t)3;
+    std::vector<float> hxs(padded, std::numeric_limits<float>::quiet_NaN()), hys(hxs);
+    float reach = 0.f;
     {
-        lnx[j] = v_setall_f32(fnx[j]);
-        lny[j] = v_setall_f32(fny[j]);
-        le[j] = v_setall_f32(fe[j]);
-    }
-    // Past 64 lines the candidate masks cannot name them all; such points take the full loop.
-    const size_t maskedLines = std::min<size_t>(nl, 64);
-    for (; i + 4 <= n; i += 4)
-    {
-        // The corrected points as detail::correctEdges computes them (same float operations).
-        for (int k = 0; k < 4; ++k)
+        const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vk2 = v_setall_f32(fk2);
+        alignas(16) float bux[4], buy[4];
+        v_float32x4 vreach = v_setzero_f32();
+        size_t i = 0;
+        for (; i + 4 <= n; i += 4)
         {
-            bux[k] = (float)(pts[i + k].x - model.center.x);
-            buy[k] = (float)(pts[i + k].y - model.center.y);
+            for (int k = 0; k < 4; ++k)
+            {
+                bux[k] = (float)(pts[i + k].x - model.center.x);
+                buy[k] = (float)(pts[i + k].y - model.center.y);
+            }
+            const v_float32x4 ux = v_load_aligned(bux), uy = v_load_aligned(buy);
+            const v_float32x4 r2 = ux * ux + uy * uy;
+            const v_float32x4 g = one / (one + vk1 * r2 + vk2 * r2 * r2);
+            const v_float32x4 hx = ux * g, hy = uy * g;
+            v_store(hxs.data() + i, hx);
+            v_store(hys.data() + i, hy);
+            vreach = v_max(vreach, v_max(v_abs(hx), v_abs(hy)));
         }
-        const v_float32x4 ux = v_load_aligned(bux), uy = v_load_aligned(buy);
-        const v_float32x4 r2 = ux * ux + uy * uy;
-        const v_float32x4 g = one / (one + vk1 * r2 + vk2 * r2 * r2);
-        const v_float32x4 hx = ux * g, hy = uy * g;
-        const float reach = v_reduce_max(v_max(v_abs(hx), v_abs(hy)));
-        const v_float32x4 limit =
-            v_setall_f32((float)(params.maxDistance + 1e-5 * (2.0 * reach + magnitude) + 1e-3));
-        uint64 candidates[4] = { 0, 0, 0, 0 };
-        int any = 0;
-        for (size_t j = 0; j < maskedLines; ++j)
+        reach = v_reduce_max(vreach);
+        for (; i < n; ++i)
         {
-            const int bits = v_signmask(v_abs(lnx[j] * hx + lny[j] * hy + le[j]) <= limit);
+            const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+            const float r2 = ux * ux + uy * uy;
+            const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+            hxs[i] = ux * g;
+            hys[i] = uy * g;
+            reach = std::max(reach, std::max(std::abs(hxs[i]), std::abs(hys[i])));
+        }
+    }
+    // One line at a time over all the points: the line's coefficients stay in registers and the
+    // rare points near it get the line's bit. Past 64 lines the bits cannot name them all, and
+    // every point takes the full loop.
+    const v_float32x4 limit = v_setall_f32((float)(params.maxDistance + 1e-5 * (2.0 * reach + magnitude) + 1e-3));
+    std::vector<uint64> candidates(padded, nl > 64 ? allLines : 0);
+    for (size_t j = 0; j < nl && j < 64 && nl <= 64; ++j)
+    {
+        const v_float32x4 lnx = v_setall_f32(fnx[j]), lny = v_setall_f32(fny[j]), le = v_setall_f32(fe[j]);
+        const uint64 bit = (uint64)1 << j;
+        for (size_t i = 0; i < padded; i += 4)
+        {
+            const int bits = v_signmask(v_abs(lnx * v_load(hxs.data() + i) + lny * v_load(hys.data() + i) + le) <= limit);
             if (!bits)
                 continue;
-            any |= bits;
             for (int k = 0; k < 4; ++k)
-                candidates[k] |= (uint64)((bits >> k) & 1) << j;
+                if ((bits >> k) & 1)
+                    candidates[i + k] |= bit;
         }
-        if (nl > maskedLines)
-            any = 15;
-        if (!any)
-            continue;
-        v_store_aligned(br2, r2);
-        v_store_aligned(bg, g);
-        v_store_aligned(bhx, hx);
-        v_store_aligned(bhy, hy);
-        for (int k = 0; k < 4; ++k)
-            if (nl > maskedLines || candidates[k])
-                exactTest(i + k, bux[k], buy[k], br2[k], bg[k], bhx[k], bhy[k], nl > maskedLines ? allLines : candidates[k]);
     }
-#endif
-    for (; i < n; ++i)
+    for (size_t i = 0; i < n; ++i)
+    {
+        if (!candidates[i])
+            continue;
+        const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+        const float r2 = ux * ux + uy * uy;
+        const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+        exactTest(i, ux, uy, r2, g, hxs[i], hys[i], candidates[i]);
+    }
+#else
+    for (size_t i = 0; i < n; ++i)
     {
         const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
         const float r2 = ux * ux + uy * uy;
         const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
         exactTest(i, ux, uy, r2, g, ux * g, uy * g, allLines);
     }
+#endif
     std::vector<char> side;
     for (size_t j = 0; j < nl; ++j)
     {

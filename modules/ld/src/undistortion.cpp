@@ -202,6 +202,10 @@ void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1
         const v_float64x2 vry = v_setall_f64(ry), vscale = v_setall_f64(scale), vrelX0 = v_setall_f64(relX0);
         const v_float64x2 tiny = v_setall_f64(1e-12), vvalid = v_setall_f64(validLimit);
         const v_float64x2 vexact = v_setall_f64(exactFrom), vstep = v_setall_f64(tableStep);
+        // Dividing by a power of two is multiplying by its inverse, exactly (the table's 0.5).
+        int exponent = 0;
+        const bool stepIsPowerOfTwo = std::frexp(tableStep, &exponent) == 0.5;
+        const v_float64x2 vinvStep = v_setall_f64(1.0 / tableStep);
         const v_float64x2 one = v_setall_f64(1.0), zero = v_setzero_f64();
         const v_float64x2 vcx = v_setall_f64(cxs), vcy = v_setall_f64(cys);
         alignas(16) int node[4];
@@ -225,7 +229,7 @@ void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1
             }
             for (int h = 0; h < 2; ++h)
             {
-                const v_float64x2 pos = rHat[h] / vstep;
+                const v_float64x2 pos = stepIsPowerOfTwo ? rHat[h] * vinvStep : rHat[h] / vstep;
                 v_int32x4 i = v_min(v_trunc(pos), v_setall_s32(lastNode));
                 v_store_aligned(node, i);
                 const v_float64x2 w = pos - v_cvt_f64(i);

@@ -54,7 +54,10 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     CV_PROP_RW double minAngleSep;     //!< min_dif_o, orientation separation of two lines (2 deg)
     CV_PROP_RW double minDistanceSep;  //!< min_dif_d, distance separation of two lines (20 px)
     /** Search of p in the Hough space. false (default): every p of the grid is voted, as the
-    paper does. true: a coarse-to-fine search (faster, tested against the exhaustive one). */
+    paper's Algorithm 1 does, and HoughResult::scores is the whole curve of Figure 1. true: a
+    coarse-to-fine search that scores about 12 of the 31 values of the default grid (the others
+    are NaN in the scores) and finds the p0 the exhaustive search finds: tested against it, the
+    oracle, on 300 synthetic scenes and building.png (same p0, same lines, same estimate). */
     CV_PROP_RW bool   fastSearch;
 
     // Stage 3: refinement (Algorithm 2; the paper gives no values for these)

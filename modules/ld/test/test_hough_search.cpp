@@ -1,0 +1,182 @@
+// The coarse-to-fine search of p (EstimationParams::fastSearch) against its oracle, the exhaustive
+// search of Algorithm 1: the same p0, the same lines, the same estimate. And the voting shortcuts
+// (thresholded votes, reused accumulators) against a vote from scratch: the same scores bit for bit.
+#include <gtest/gtest.h>
+#include "opencv2/ld.hpp"
+
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+struct SearchCase
+{
+    int kind;
+    Size size;
+    double p;
+    double noise;
+    int jpeg;
+};
+
+std::ostream& operator<<(std::ostream& os, const SearchCase& c)
+{
+    return os << "kind " << c.kind << " " << c.size << " p=" << c.p << " noise=" << c.noise << " jpeg=" << c.jpeg;
+}
+
+Mat render(const SearchCase& c, int seed)
+{
+    SyntheticSceneParams sp;
+    sp.kind = c.kind;
+    sp.size = c.size;
+    sp.p = c.p;
+    sp.noiseSigma = c.noise;
+    sp.jpegQuality = c.jpeg;
+    sp.seed = seed;
+    DivisionModel truth;
+    return renderDistortedScene(sp, truth);
+}
+
+int scoredCount(const std::vector<double>& scores)
+{
+    int n = 0;
+    for (double s : scores)
+        n += !std::isnan(s);
+    return n;
+}
+
+//! The whole estimate and stage 2a with both searches agree; the fast one scores fewer p.
+void expectSameAsExhaustive(const Mat& image, const std::string& what)
+{
+    EstimationParams exhaustive, fast;
+    exhaustive.fastSearch = false;
+    fast.fastSearch = true;
+    std::vector<Point2f> points;
+    std::vector<float> orientations;
+    detectOrientedEdges(image, points, orientations);
+    const HoughResult he = houghDivisionLines(points, orientations, image.size(), exhaustive);
+    const HoughResult hf = houghDivisionLines(points, orientations, image.size(), fast);
+    ASSERT_EQ(he.pValues, hf.pValues) << what;
+    EXPECT_EQ(he.p0, hf.p0) << what;
+    ASSERT_EQ(he.lines.size(), hf.lines.size()) << what;
+    for (size_t j = 0; j < he.lines.size(); ++j)
+    {
+        EXPECT_EQ(he.lines[j].angle, hf.lines[j].angle) << what << " line " << j;
+        EXPECT_EQ(he.lines[j].distance, hf.lines[j].distance) << what << " line " << j;
+        EXPECT_EQ(he.lines[j].votes, hf.lines[j].votes) << what << " line " << j;
+    }
+    // The search only skips values: every value it scored is the exhaustive one, bit for bit.
+    for (size_t i = 0; i < hf.scores.size(); ++i)
+    {
+        if (!std::isnan(hf.scores[i]))
+        {
+            EXPECT_EQ(hf.scores[i], he.scores[i]) << what << " p = " << he.pValues[i];
+        }
+    }
+    EXPECT_EQ(scoredCount(he.scores), (int)he.pValues.size()) << what;
+    EXPECT_LE(scoredCount(hf.scores), (int)(0.6 * he.pValues.size())) << what;
+
+    EstimationReport re, rf;
+    estimateDivisionModel(image, exhaustive, re);
+    estimateDivisionModel(image, fast, rf);
+    EXPECT_EQ(re.p0, rf.p0) << what;
+    EXPECT_NEAR(re.p, rf.p, 0.005) << what;
+    EXPECT_EQ(re.numLines, rf.numLines) << what;
+    EXPECT_EQ(re.numPoints, rf.numPoints) << what;
+}
+
+class FastSearchOracle : public ::testing::TestWithParam<SearchCase>
+{
+};
+
+TEST_P(FastSearchOracle, SameP0LinesAndEstimateAsTheExhaustiveSearch)
+{
+    const SearchCase c = GetParam();
+    std::ostringstream what;
+    what << c;
+    expectSameAsExhaustive(render(c, 31), what.str());
+}
+
+// All three kinds of scene, p from 0 to 2.9 (the flat, noisy top of the score curve at large p is
+// where a coarse search is most easily misled), noise and JPEG.
+INSTANTIATE_TEST_SUITE_P(Scenes, FastSearchOracle,
+                         ::testing::Values(SearchCase{ SCENE_FACADE, Size(640, 480), 0.0, 2.0, 0 },
+                                           SearchCase{ SCENE_FACADE, Size(800, 600), 0.47, 0.0, 90 },
+                                           SearchCase{ SCENE_CHECKERBOARD, Size(640, 480), 1.13, 2.0, 0 },
+                                           SearchCase{ SCENE_SEGMENTS, Size(800, 600), 1.71, 5.0, 70 },
+                                           SearchCase{ SCENE_FACADE, Size(1024, 768), 2.26, 2.0, 0 },
+                                           SearchCase{ SCENE_SEGMENTS, Size(640, 480), 2.62, 5.0, 70 },
+                                           SearchCase{ SCENE_CHECKERBOARD, Size(800, 600), 2.87, 0.0, 0 },
+                                           SearchCase{ SCENE_SEGMENTS, Size(1024, 768), 2.33, 2.0, 90 }));
+
+TEST(FastSearchOracle, BuildingPng)
+{
+    const char* dir = std::getenv("LD_TEST_DATA");
+    const Mat image = dir ? imread(std::string(dir) + "/building.png", IMREAD_UNCHANGED) : Mat();
+    if (image.empty())
+        GTEST_SKIP() << "LD_TEST_DATA is not set or has no building.png: the real-image oracle is skipped";
+    expectSameAsExhaustive(image, "building.png");
+}
+
+TEST(FastSearch, OtherGridsMatchTheExhaustiveSearch)
+{
+    const Mat image = render(SearchCase{ SCENE_FACADE, Size(640, 480), 0.83, 2.0, 0 }, 5);
+    std::vector<Point2f> points;
+    std::vector<float> orientations;
+    detectOrientedEdges(image, points, orientations);
+    struct Grid { double pMin, pMax, pStep; };
+    for (const Grid g : { Grid{ 0.0, 3.0, 0.05 }, Grid{ -0.3, 2.0, 0.1 }, Grid{ 0.0, 3.0, 0.5 }, Grid{ 0.5, 1.2, 0.1 } })
+    {
+        EstimationParams exhaustive, fast;
+        for (EstimationParams* p : { &exhaustive, &fast })
+        {
+            p->pMin = g.pMin;
+            p->pMax = g.pMax;
+            p->pStep = g.pStep;
+        }
+        exhaustive.fastSearch = false;
+        fast.fastSearch = true;
+        const HoughResult he = houghDivisionLines(points, orientations, image.size(), exhaustive);
+        const HoughResult hf = houghDivisionLines(points, orientations, image.size(), fast);
+        EXPECT_EQ(he.p0, hf.p0) << "grid " << g.pMin << ":" << g.pStep << ":" << g.pMax;
+        ASSERT_EQ(he.lines.size(), hf.lines.size());
+        for (size_t j = 0; j < he.lines.size(); ++j)
+            EXPECT_EQ(he.lines[j].votes, hf.lines[j].votes);
+        // A grid too short for a coarse pass to save anything is scored whole.
+        if (he.pValues.size() <= 11)
+        {
+            EXPECT_EQ(scoredCount(hf.scores), (int)hf.pValues.size());
+        }
+    }
+}
+
+/* Each p of houghDivisionLines is voted by an accumulator that carries its buffers, and a
+collection threshold, from the p before; houghScoreAtP votes one p from scratch. They must agree
+exactly on every p: the thresholded vote skips only votes that cannot change the lines. */
+TEST(HoughVoting, ThresholdedVotesEqualVotesFromScratch)
+{
+    for (int kind : { SCENE_FACADE, SCENE_SEGMENTS })
+    {
+        const Mat image = render(SearchCase{ kind, Size(800, 600), 1.37, 3.0, 0 }, 9);
+        std::vector<Point2f> points;
+        std::vector<float> orientations;
+        detectOrientedEdges(image, points, orientations);
+        for (int maxLines : { 30, 5, 400 })
+        {
+            EstimationParams params;
+            params.fastSearch = false;
+            params.maxLines = maxLines;
+            const HoughResult all = houghDivisionLines(points, orientations, image.size(), params);
+            for (size_t i = 0; i < all.pValues.size(); i += 3)
+            {
+                std::vector<HoughLine> lines;
+                const double score = houghScoreAtP(points, orientations, image.size(), all.pValues[i], params, lines);
+                EXPECT_EQ(score, all.scores[i]) << "kind " << kind << " N " << maxLines << " p " << all.pValues[i];
+            }
+        }
+    }
+}
+
+} // namespace
