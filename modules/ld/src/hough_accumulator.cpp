@@ -82,6 +82,23 @@ float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
         }
     }
     binStart_[rows] = total;
+    // The most points a row's band holds: what a worker's buffers of points must take.
+    maxBand_ = 0;
+    const int band = g_.bandBins;
+    for (int row = 0; row < rows; ++row)
+    {
+        int count = 0;
+        for (int db = -band; db <= band;)
+        {
+            int b = (row + db) % rows;
+            if (b < 0)
+                b += rows;
+            const int len = std::min(band - db + 1, rows - b);
+            count += binStart_[b + len] - binStart_[b];
+            db += len;
+        }
+        maxBand_ = std::max(maxBand_, count);
+    }
     parallel_for_(Range(0, stripes), [&](const Range& r) {
         for (int t = r.start; t < r.end; ++t)
         {
@@ -617,7 +634,8 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
         w.reach.resize(stride_, 0);
         w.hot.resize(stride_, 0);
     }
-    const size_t maxPairs = sx_.size() + 4;
+    // The points of the widest band, in whole vectors (locateRange stores four lanes at a time).
+    const size_t maxPairs = (size_t)maxBand_ + 4 * 3 + 4;
     if (w.pairCell.size() < maxPairs)
     {
         w.pairCell.resize(maxPairs);

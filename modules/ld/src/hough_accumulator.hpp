@@ -113,6 +113,7 @@ private:
     std::vector<int> bin_;
     // points sorted by angle bin: bin b holds [binStart_[b], binStart_[b+1])
     std::vector<int> binStart_;
+    int maxBand_ = 0;                // most points in the band of one row
     std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
     std::vector<float> sx_, sy_, sangle_;
     std::vector<Worker> workers_;
