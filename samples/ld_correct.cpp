@@ -108,6 +108,7 @@ void printHelp(Options& o)
         "  --edges PATH          the Canny edges of stage 1\n"
         "  --lines PATH          the detected lines, each in its own colour, over the image\n"
         "  --score-plot PATH     the Hough score for every p (the paper's Figure 1) as a PNG plot\n"
+        "                        (every p with --exhaustive-search; else the values searched)\n"
         "  --alpha A             framing of the corrected image: -1 keeps the model's own coordinates\n"
         "                        (default), 0 keeps only valid pixels, 1 keeps every input pixel\n"
         "  --save-model FILE     write the estimated model (cv::FileStorage: .yml, .json, .xml)\n"
@@ -129,7 +130,10 @@ void printHelp(Options& o)
     std::printf(
         "  --refine M          refinement: newton (Algorithm 2), ceres, or both (cross-check)   (newton)\n"
         "  --model M           k1, k1-center or k1k2-center (models past k1 need Ceres)      (k1)\n"
-        "  --fast-search       coarse-to-fine search of p instead of the exhaustive one     (off)\n"
+        "  --exhaustive-search vote at every p of the grid (the paper's Algorithm 1) instead\n"
+        "                      of the coarse-to-fine search, which finds the same p0 at under\n"
+        "                      half the cost but leaves unvisited p out of --score-plot  (off)\n"
+        "  --fast-search       the coarse-to-fine search of p (the default)\n"
         "  --pixel-edges       edge points at pixel centres (the paper) instead of sub-pixel (off)\n\n"
         "Exit codes: 0 success; 1 an input could not be read or an output written; 2 bad command\n"
         "line or parameter; 3 no lines found. With several inputs the others are still processed and\n"
@@ -257,6 +261,7 @@ Options parseCommandLine(int argc, char** argv)
             continue;
         }
         if (name == "fast-search") { o.params.fastSearch = true; continue; }
+        if (name == "exhaustive-search") { o.params.fastSearch = false; continue; }
         if (name == "pixel-edges") { o.params.subpixelEdges = false; continue; }
         if (name == "alpha")
         {

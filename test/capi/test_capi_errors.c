@@ -96,7 +96,7 @@ static void test_params(void)
     EXPECT_TRUE(p.max_distance == 3.0 && p.max_angle == 2.0 && p.max_lines == 30);
     EXPECT_TRUE(p.angle_step == 0.1 && p.distance_step == 1.0);
     EXPECT_TRUE(p.p_min == 0.0 && p.p_max == 3.0 && p.p_step == 0.1 && p.min_length == 5);
-    EXPECT_TRUE(p.min_angle_sep == 2.0 && p.min_distance_sep == 20.0 && p.fast_search == 0);
+    EXPECT_TRUE(p.min_angle_sep == 2.0 && p.min_distance_sep == 20.0 && p.fast_search == 1);
     EXPECT_TRUE(p.refine_method == LD_REFINE_NEWTON && p.model == LD_MODEL_K1);
     EXPECT_TRUE(p.struct_size == sizeof p);
 }

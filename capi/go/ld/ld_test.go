@@ -43,7 +43,7 @@ func TestVersionAndDefaults(t *testing.T) {
 	d := DefaultParams()
 	if d.CannySigma != 2 || d.CannyLow != 0.7 || d.CannyHigh != 0.8 || d.MaxDistance != 3 || d.MaxAngle != 2 ||
 		d.MaxLines != 30 || d.AngleStep != 0.1 || d.DistanceStep != 1 || d.PMin != 0 || d.PMax != 3 ||
-		d.PStep != 0.1 || d.MinLength != 5 || d.MinAngleSep != 2 || d.MinDistanceSep != 20 || d.FastSearch {
+		d.PStep != 0.1 || d.MinLength != 5 || d.MinAngleSep != 2 || d.MinDistanceSep != 20 || !d.FastSearch {
 		t.Fatalf("defaults are not the paper's: %+v", d)
 	}
 }

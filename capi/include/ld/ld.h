@@ -180,7 +180,7 @@ typedef struct ld_params {
     int min_length;               /**< fewest points of a kept line (5) */
     double min_angle_sep;         /**< orientation separation of two lines, degrees (2.0) */
     double min_distance_sep;      /**< distance separation of two lines, px (20.0) */
-    int fast_search;              /**< 0: every p of the grid (paper); 1: coarse to fine (0) */
+    int fast_search;              /**< 1: coarse to fine (1); 0: every p of the grid (paper) */
     /* stage 3: refinement */
     int refine_method;            /**< an ld_refine_method (LD_REFINE_NEWTON) */
     int model;                    /**< an ld_model_kind (LD_MODEL_K1) */

@@ -31,7 +31,7 @@ def test_params_defaults_are_the_papers(ld):
     assert (p.max_distance, p.max_angle, p.max_lines) == (3.0, 2.0, 30)
     assert (p.angle_step, p.distance_step) == (0.1, 1.0)
     assert (p.p_min, p.p_max, p.p_step, p.min_length) == (0.0, 3.0, 0.1, 5)
-    assert (p.min_angle_sep, p.min_distance_sep, p.fast_search) == (2.0, 20.0, False)
+    assert (p.min_angle_sep, p.min_distance_sep, p.fast_search) == (2.0, 20.0, True)
     assert (p.refine_method, p.model) == (ld.REFINE_NEWTON, ld.MODEL_K1)
     assert ld.Params(p_max=2.0).p_max == 2.0
     assert ld.Params(p_max=2.0) != p
@@ -69,8 +69,14 @@ def test_result_contents(ld, scene_p1):
     assert math.isclose(rep.r_max, math.hypot(159.5, 119.5))
     assert r.p_values.shape == r.scores.shape == (31,)
     np.testing.assert_allclose(r.p_values, np.arange(31) * 0.1, atol=1e-9)
-    assert np.all(np.isfinite(r.scores))
-    assert abs(r.p_values[np.argmax(r.scores)] - rep.p0) < 1e-9
+    # the default coarse-to-fine search leaves the values it did not visit NaN (this small image
+    # has too few edge points for a coarse pass: every value is scored)
+    scored = np.isfinite(r.scores)
+    assert 5 <= scored.sum() <= 31 and np.all(r.scores[scored] > 0)
+    assert abs(r.p_values[np.nanargmax(r.scores)] - rep.p0) < 1e-9
+    full = ld.estimate(scene_p1, ld.Params(fast_search=False))
+    assert np.all(np.isfinite(full.scores))
+    np.testing.assert_array_equal(full.scores[scored], r.scores[scored])
     for line in r.lines:
         assert 0.0 <= line.angle < math.pi
         assert line.points.dtype == np.float32 and line.points.shape[1] == 2
@@ -92,7 +98,7 @@ def test_result_arrays_are_views_that_keep_the_result_alive(ld, scene_p1):
     gc.collect()
     # the handle must still be alive: reading its memory gives the same values
     np.testing.assert_array_equal(points, expected)
-    assert np.all(np.isfinite(scores))
+    assert np.isfinite(scores).sum() >= 5 and np.all(np.isnan(scores) | (scores > 0))
 
 
 def test_points_lie_on_their_lines_after_correction(ld, scene_p1):
@@ -130,10 +136,13 @@ def test_every_format_and_stride_gives_the_same_estimate(ld):
         assert r.model.k1 == ref.model.k1 and r.report.num_points == ref.report.num_points
 
 
-def test_fast_search_and_overrides(ld, scene_p1):
-    r = ld.estimate(scene_p1, ld.Params(fast_search=True), p_max=2.0)
+def test_exhaustive_search_and_overrides(ld, scene_p1):
+    r = ld.estimate(scene_p1, ld.Params(fast_search=False), p_max=2.0)
     assert r.p_values.shape == (21,)
+    assert np.all(np.isfinite(r.scores))
     assert abs(r.model.p - 1.0) < 0.05
+    fast = ld.estimate(scene_p1, p_max=2.0)
+    assert fast.report.p0 == r.report.p0 and fast.model.k1 == r.model.k1
 
 
 # ---- errors ----------------------------------------------------------------------------------

@@ -177,9 +177,24 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
 
     // The paper uses a recursive approximation of the Gaussian for speed; OpenCV's separable
     // kernel is exact to 3 sigma and fast enough, so accuracy wins here.
-    Mat smooth;
+    //
+    // OpenCV's filters run on one thread, so the image is filtered in stripes of rows in
+    // parallel: a filter given a stripe (a view into the whole image, without BORDER_ISOLATED)
+    // reads the rows around it from the image and applies the border only at the image's own
+    // edges, so the result is the same bit for bit as one call on the whole image.
+    const int h = gray.rows, w = gray.cols;
+    const int filterStripes = std::max(1, std::min(getNumThreads() * 2, h / 32));
+    auto stripeRows = [&](int t) { return Range((int)((int64)h * t / filterStripes), (int)((int64)h * (t + 1) / filterStripes)); };
+    Mat smooth(gray.size(), CV_32F);
     const int radius = std::max(1, (int)std::ceil(3.0 * sigma));
-    GaussianBlur(gray, smooth, Size(2 * radius + 1, 2 * radius + 1), sigma, sigma, BORDER_REFLECT);
+    parallel_for_(Range(0, filterStripes), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            const Range rows = stripeRows(t);
+            Mat out = smooth.rowRange(rows);
+            GaussianBlur(gray.rowRange(rows), out, Size(2 * radius + 1, 2 * radius + 1), sigma, sigma, BORDER_REFLECT);
+        }
+    }, (double)filterStripes);
     gray.release();
 
     // The masks of §2 are separable: 0.5 * [a b a]^T x [-1 0 1] with a = (2 - sqrt 2)/2,
@@ -187,15 +202,22 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     const float a = (float)((2.0 - std::sqrt(2.0)) / 2.0), b = (float)(std::sqrt(2.0) - 1.0);
     const Matx13f smoothing(a, b, a);
     const Matx13f difference(-0.5f, 0.f, 0.5f);
-    Mat gx, gy;
-    sepFilter2D(smooth, gx, CV_32F, difference, smoothing, Point(-1, -1), 0, BORDER_REFLECT);
-    sepFilter2D(smooth, gy, CV_32F, smoothing, difference, Point(-1, -1), 0, BORDER_REFLECT);
+    Mat gx(smooth.size(), CV_32F), gy(smooth.size(), CV_32F), norm(smooth.size(), CV_32F);
+    std::vector<double> stripeMax(filterStripes, 0.0);
+    parallel_for_(Range(0, filterStripes), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+        {
+            const Range rows = stripeRows(t);
+            Mat sx = gx.rowRange(rows), sy = gy.rowRange(rows), sn = norm.rowRange(rows);
+            sepFilter2D(smooth.rowRange(rows), sx, CV_32F, difference, smoothing, Point(-1, -1), 0, BORDER_REFLECT);
+            sepFilter2D(smooth.rowRange(rows), sy, CV_32F, smoothing, difference, Point(-1, -1), 0, BORDER_REFLECT);
+            magnitude(sx, sy, sn);
+            minMaxLoc(sn, nullptr, &stripeMax[t]);
+        }
+    }, (double)filterStripes);
     smooth.release();
-    Mat norm;
-    magnitude(gx, gy, norm);
     CV_Assert(norm.isContinuous());
-    double maxNorm = 0;
-    minMaxLoc(norm, nullptr, &maxNorm);
+    const double maxNorm = *std::max_element(stripeMax.begin(), stripeMax.end());
 
     float high = 0.f, low = 0.f;
     if (maxNorm > 0)
@@ -210,7 +232,6 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     // pixel distance (finer than the usual 4-sector quantisation). The > / >= pair keeps exactly
     // one pixel on a two-pixel plateau. The strong pixels found seed the hysteresis, in stripes
     // of rows so that no pass over the whole image is needed to find them.
-    const int w = norm.cols, h = norm.rows;
     Mat state(h, w, CV_8U, Scalar(NOT_EDGE));
     const int stripes = std::max(1, std::min(getNumThreads() * 4, (h - 2) / 16));
     std::vector<std::vector<Point>> seeds(stripes);

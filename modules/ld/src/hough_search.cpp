@@ -20,6 +20,19 @@ every grid value within 0.2 of the best, and every neighbour of a value within 2
 nothing changes. Measured: the exhaustive p0 on all 468 curves with 11.6 of 31 values scored on
 average (at most 15; building.png 14); dropping either final rule loses the exhaustive p0 on 1 to
 4 of them, climbing from a second coarse maximum as well changes none. */
+/* When to trust a coarse pass at all. Coarse values 0.5 apart cannot see a peak one grid value
+wide, and such peaks are the curves of images with a few strong lines (a checkerboard corner: a
+spike 18 % above both neighbours at the true p), or of flat curves, whose coarse maximum says
+little. Measured on 700 synthetic scenes (facades, checkerboards, segments; 320x240 to 1920x1080;
+whole, or all but a third or a half of the frame flattened; p 0 to 2.9; noise, JPEG): the
+coarse-to-fine p0 differed from the exhaustive one on 38, 37 of them with under 19300 edge points
+and one with 78000 points and a coarse relief (1 - lowest / highest coarse score) of 0.097. So an
+image with fewer than 25000 edge points, which costs little to vote at every p, or whose coarse
+relief is under 0.15, is voted at every p: then 0 of the 700 differ, and 11 of the 269 scenes with
+25000 points or more (none of them whole scenes; building.png: relief 0.32) take the exhaustive
+path. */
+const size_t kMinPointsForCoarseSearch = 25000;
+const double kMinCoarseRelief = 0.15;
 const double kCoarseStep = 0.5;     // in p
 const double kNeighbourhood = 0.2;  // in p
 const double kPlateau = 0.02;       // relative score
@@ -38,7 +51,7 @@ int bestScored(const std::vector<double>& scores)
 
 } // namespace
 
-void coarseToFineSearch(const HoughInput&, const std::vector<double>& grid, const EstimationParams& params,
+void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, const EstimationParams& params,
                         std::vector<double>& scores, std::vector<std::vector<HoughLine>>&,
                         const std::function<void(const std::vector<int>&)>& scoreGridIndices)
 {
@@ -55,11 +68,11 @@ void coarseToFineSearch(const HoughInput&, const std::vector<double>& grid, cons
             scoreGridIndices(todo);
         return !todo.empty();
     };
-    if (count <= 2 * stride + 1)
-    {   // too few values for a coarse pass to save anything
-        std::vector<int> all(count);
-        for (int i = 0; i < count; ++i)
-            all[i] = i;
+    std::vector<int> all(count);
+    for (int i = 0; i < count; ++i)
+        all[i] = i;
+    if (count <= 2 * stride + 1 || in.pts.size() < kMinPointsForCoarseSearch)
+    {   // too few values for a coarse pass to save anything, or too few points to trust one
         score(all);
         return;
     }
@@ -71,10 +84,20 @@ void coarseToFineSearch(const HoughInput&, const std::vector<double>& grid, cons
         coarse.push_back(count - 1);
     score(coarse);
 
-    // The coarse local maxima within kCandidateMargin of the best, strongest first.
     double coarseBest = -std::numeric_limits<double>::infinity();
+    double coarseWorst = std::numeric_limits<double>::infinity();
     for (int i : coarse)
+    {
         coarseBest = std::max(coarseBest, scores[i]);
+        coarseWorst = std::min(coarseWorst, scores[i]);
+    }
+    if (!(coarseBest > 0.0) || 1.0 - coarseWorst / coarseBest < kMinCoarseRelief)
+    {   // a flat curve: its coarse maximum does not say where the peak is
+        score(all);
+        return;
+    }
+
+    // The coarse local maxima within kCandidateMargin of the best, strongest first.
     std::vector<int> candidates;
     for (size_t k = 0; k < coarse.size(); ++k)
     {

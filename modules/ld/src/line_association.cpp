@@ -95,7 +95,6 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
     const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
                          (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
     const float fk1 = (float)model.k1, fk2 = (float)model.k2;
-    std::vector<std::vector<int>> members(nl);
 
     /* Most points are far from every line. A float test of all lines on four points at once
     finds the few that may be within max_d (with a margin that covers its rounding: under 3e-7
@@ -112,7 +111,8 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
     }
     // The exact test of point i against the lines of @p candidates (a bit per line, or all):
     // lines left out are those the float test put beyond max_d, which the exact loop would skip.
-    auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates) {
+    auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates,
+                         std::vector<std::vector<int>>& members) {
         const double hx = hxf, hy = hyf;
         // The corrected orientation costs three transcendental functions and matters only for
         // points within max_d of some line: it is computed for those alone.
@@ -145,80 +145,106 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
     };
     const uint64 allLines = ~(uint64)0;
     const size_t n = pts.size();
+    /* Stripes of points in parallel, each with its own member lists, concatenated in stripe
+    order: every line's members are in point order, as a serial pass gives them. Stripes of
+    at least 8192 points (a multiple of 4, for the vector loops) keep the overhead small. */
+    const int stripes = (int)std::max<size_t>(1, std::min<size_t>((size_t)getNumThreads(), n / 8192));
+    auto stripeBegin = [&](int t) { return t == stripes ? n : ((n * t / stripes) & ~(size_t)3); };
+    std::vector<std::vector<std::vector<int>>> stripeMembers(stripes, std::vector<std::vector<int>>(nl));
 #if CV_SIMD128
     // The corrected points as detail::correctEdges computes them (same float operations), padded
     // to whole vectors with NaN, which no test accepts.
     const size_t padded = (n + 3) & ~(size_t)3;
     std::vector<float> hxs(padded, std::numeric_limits<float>::quiet_NaN()), hys(hxs);
-    float reach = 0.f;
-    {
-        const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vk2 = v_setall_f32(fk2);
-        alignas(16) float bux[4], buy[4];
-        v_float32x4 vreach = v_setzero_f32();
-        size_t i = 0;
-        for (; i + 4 <= n; i += 4)
+    std::vector<float> stripeReach(stripes, 0.f);
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        for (int t = range.start; t < range.end; ++t)
         {
-            for (int k = 0; k < 4; ++k)
+            const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vk2 = v_setall_f32(fk2);
+            alignas(16) float bux[4], buy[4];
+            v_float32x4 vreach = v_setzero_f32();
+            const size_t end = stripeBegin(t + 1);
+            size_t i = stripeBegin(t);
+            for (; i + 4 <= end; i += 4)
             {
-                bux[k] = (float)(pts[i + k].x - model.center.x);
-                buy[k] = (float)(pts[i + k].y - model.center.y);
+                for (int k = 0; k < 4; ++k)
+                {
+                    bux[k] = (float)(pts[i + k].x - model.center.x);
+                    buy[k] = (float)(pts[i + k].y - model.center.y);
+                }
+                const v_float32x4 ux = v_load_aligned(bux), uy = v_load_aligned(buy);
+                const v_float32x4 r2 = ux * ux + uy * uy;
+                const v_float32x4 g = one / (one + vk1 * r2 + vk2 * r2 * r2);
+                const v_float32x4 hx = ux * g, hy = uy * g;
+                v_store(hxs.data() + i, hx);
+                v_store(hys.data() + i, hy);
+                vreach = v_max(vreach, v_max(v_abs(hx), v_abs(hy)));
             }
-            const v_float32x4 ux = v_load_aligned(bux), uy = v_load_aligned(buy);
-            const v_float32x4 r2 = ux * ux + uy * uy;
-            const v_float32x4 g = one / (one + vk1 * r2 + vk2 * r2 * r2);
-            const v_float32x4 hx = ux * g, hy = uy * g;
-            v_store(hxs.data() + i, hx);
-            v_store(hys.data() + i, hy);
-            vreach = v_max(vreach, v_max(v_abs(hx), v_abs(hy)));
+            float reach = v_reduce_max(vreach);
+            for (; i < end; ++i)
+            {
+                const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+                const float r2 = ux * ux + uy * uy;
+                const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+                hxs[i] = ux * g;
+                hys[i] = uy * g;
+                reach = std::max(reach, std::max(std::abs(hxs[i]), std::abs(hys[i])));
+            }
+            stripeReach[t] = reach;
         }
-        reach = v_reduce_max(vreach);
-        for (; i < n; ++i)
-        {
-            const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
-            const float r2 = ux * ux + uy * uy;
-            const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
-            hxs[i] = ux * g;
-            hys[i] = uy * g;
-            reach = std::max(reach, std::max(std::abs(hxs[i]), std::abs(hys[i])));
-        }
-    }
-    // One line at a time over all the points: the line's coefficients stay in registers and the
-    // rare points near it get the line's bit. Past 64 lines the bits cannot name them all, and
-    // every point takes the full loop.
+    }, (double)stripes);
+    const float reach = *std::max_element(stripeReach.begin(), stripeReach.end());
+    // One line at a time over a stripe's points: the line's coefficients stay in registers and
+    // the rare points near it get the line's bit. Past 64 lines the bits cannot name them all,
+    // and every point takes the full loop.
     const v_float32x4 limit = v_setall_f32((float)(params.maxDistance + 1e-5 * (2.0 * reach + magnitude) + 1e-3));
     std::vector<uint64> candidates(padded, nl > 64 ? allLines : 0);
-    for (size_t j = 0; j < nl && j < 64 && nl <= 64; ++j)
-    {
-        const v_float32x4 lnx = v_setall_f32(fnx[j]), lny = v_setall_f32(fny[j]), le = v_setall_f32(fe[j]);
-        const uint64 bit = (uint64)1 << j;
-        for (size_t i = 0; i < padded; i += 4)
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        for (int t = range.start; t < range.end; ++t)
         {
-            const int bits = v_signmask(v_abs(lnx * v_load(hxs.data() + i) + lny * v_load(hys.data() + i) + le) <= limit);
-            if (!bits)
-                continue;
-            for (int k = 0; k < 4; ++k)
-                if ((bits >> k) & 1)
-                    candidates[i + k] |= bit;
+            const size_t begin = stripeBegin(t), end = t + 1 == stripes ? padded : stripeBegin(t + 1);
+            for (size_t j = 0; j < nl && j < 64 && nl <= 64; ++j)
+            {
+                const v_float32x4 lnx = v_setall_f32(fnx[j]), lny = v_setall_f32(fny[j]), le = v_setall_f32(fe[j]);
+                const uint64 bit = (uint64)1 << j;
+                for (size_t i = begin; i < end; i += 4)
+                {
+                    const int bits =
+                        v_signmask(v_abs(lnx * v_load(hxs.data() + i) + lny * v_load(hys.data() + i) + le) <= limit);
+                    if (!bits)
+                        continue;
+                    for (int k = 0; k < 4; ++k)
+                        if ((bits >> k) & 1)
+                            candidates[i + k] |= bit;
+                }
+            }
+            for (size_t i = begin; i < std::min(end, n); ++i)
+            {
+                if (!candidates[i])
+                    continue;
+                const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+                const float r2 = ux * ux + uy * uy;
+                const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+                exactTest(i, ux, uy, r2, g, hxs[i], hys[i], candidates[i], stripeMembers[t]);
+            }
         }
-    }
-    for (size_t i = 0; i < n; ++i)
-    {
-        if (!candidates[i])
-            continue;
-        const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
-        const float r2 = ux * ux + uy * uy;
-        const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
-        exactTest(i, ux, uy, r2, g, hxs[i], hys[i], candidates[i]);
-    }
+    }, (double)stripes);
 #else
-    for (size_t i = 0; i < n; ++i)
-    {
-        const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
-        const float r2 = ux * ux + uy * uy;
-        const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
-        exactTest(i, ux, uy, r2, g, ux * g, uy * g, allLines);
-    }
+    parallel_for_(Range(0, stripes), [&](const Range& range) {
+        for (int t = range.start; t < range.end; ++t)
+            for (size_t i = stripeBegin(t); i < stripeBegin(t + 1); ++i)
+            {
+                const float ux = (float)(pts[i].x - model.center.x), uy = (float)(pts[i].y - model.center.y);
+                const float r2 = ux * ux + uy * uy;
+                const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
+                exactTest(i, ux, uy, r2, g, ux * g, uy * g, allLines, stripeMembers[t]);
+            }
+    }, (double)stripes);
 #endif
+    std::vector<std::vector<int>> members(nl);
+    for (size_t j = 0; j < nl; ++j)
+        for (int t = 0; t < stripes; ++t)
+            members[j].insert(members[j].end(), stripeMembers[t][j].begin(), stripeMembers[t][j].end());
     std::vector<char> side;
     for (size_t j = 0; j < nl; ++j)
     {

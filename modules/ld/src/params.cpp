@@ -8,7 +8,7 @@ EstimationParams::EstimationParams()
     : cannySigma(2.0), cannyLow(0.7), cannyHigh(0.8), subpixelEdges(true),
       maxDistance(3.0), maxAngle(2.0), maxLines(30), angleStep(0.1), distanceStep(1.0),
       pMin(0.0), pMax(3.0), pStep(0.1), minLength(5), minAngleSep(2.0), minDistanceSep(20.0),
-      fastSearch(false),
+      fastSearch(true),
       refineMethod(REFINE_NEWTON), model(MODEL_K1),
       newtonStep(1e-4), newtonTolerance(1e-8), maxIterations(100), crossCheckTolerance(1e-4)
 {

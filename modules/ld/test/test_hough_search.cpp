@@ -76,7 +76,12 @@ void expectSameAsExhaustive(const Mat& image, const std::string& what)
         }
     }
     EXPECT_EQ(scoredCount(he.scores), (int)he.pValues.size()) << what;
-    EXPECT_LE(scoredCount(hf.scores), (int)(0.6 * he.pValues.size())) << what;
+    // Images with fewer edge points than kMinPointsForCoarseSearch (src/hough_search.cpp) are
+    // searched exhaustively by the fast search too.
+    if (points.size() >= 25000)
+        EXPECT_LE(scoredCount(hf.scores), (int)(0.6 * he.pValues.size())) << what << ", " << points.size() << " points";
+    else
+        EXPECT_EQ(scoredCount(hf.scores), (int)he.pValues.size()) << what << ", " << points.size() << " points";
 
     EstimationReport re, rf;
     estimateDivisionModel(image, exhaustive, re);
@@ -118,6 +123,39 @@ TEST(FastSearchOracle, BuildingPng)
     if (image.empty())
         GTEST_SKIP() << "LD_TEST_DATA is not set or has no building.png: the real-image oracle is skipped";
     expectSameAsExhaustive(image, "building.png");
+}
+
+/* The bottom-left quarter of a checkerboard at p = 0.095, the rest flat: its score curve has a
+spike one grid value wide at p = 0.1, 18 % above both neighbours, which coarse values 0.5 apart
+cannot see (the coarse-to-fine search alone climbs to 0.5). With under 25000 edge points the fast
+search scores every value (kMinPointsForCoarseSearch) and finds the exhaustive p0. */
+TEST(FastSearch, FewPointImagesAreSearchedAtEveryP)
+{
+    SyntheticSceneParams sp;
+    sp.kind = SCENE_CHECKERBOARD;
+    sp.size = Size(1072, 712);
+    sp.p = 0.095;
+    sp.noiseSigma = 0.6;
+    sp.jpegQuality = 80;
+    sp.seed = 1336;
+    sp.color = true;
+    DivisionModel truth;
+    const Mat full = renderDistortedScene(sp, truth);
+    Mat sorted;
+    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
+    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
+    const Rect corner(0, full.rows - full.rows / 2, full.cols / 2, full.rows / 2);
+    full(corner).copyTo(image(corner));
+    std::vector<Point2f> points;
+    std::vector<float> orientations;
+    detectOrientedEdges(image, points, orientations);
+    ASSERT_LT(points.size(), 25000u);
+    EstimationParams fast;
+    ASSERT_TRUE(fast.fastSearch); // the default
+    const HoughResult hf = houghDivisionLines(points, orientations, image.size(), fast);
+    EXPECT_EQ(scoredCount(hf.scores), (int)hf.pValues.size());
+    EXPECT_NEAR(hf.p0, 0.1, 1e-9);
+    expectSameAsExhaustive(image, "checkerboard quarter");
 }
 
 TEST(FastSearch, OtherGridsMatchTheExhaustiveSearch)
