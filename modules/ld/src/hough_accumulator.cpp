@@ -8,6 +8,8 @@ namespace detail {
 namespace {
 //! Entries past the last point in the sorted arrays, so that vector loops read whole registers.
 const size_t kPad = 8;
+//! Rows bounded together by prepareGroup.
+const int kGroupRows = 8;
 }
 
 HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double maxAngleDeg)
@@ -42,6 +44,7 @@ float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
     sx_.resize(n + kPad);
     sy_.resize(n + kPad);
     sangle_.resize(n + kPad);
+    sradius_.resize(n + kPad);
     const int stripes = (int)std::max<size_t>(1, std::min<size_t>((size_t)getNumThreads(), n / 16384));
     stripeCounts_.assign((size_t)stripes * rows, 0);
     std::vector<float> maxR2(stripes, 0.f);
@@ -111,12 +114,13 @@ float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
                 sx_[k] = corrected_.x[i];
                 sy_[k] = corrected_.y[i];
                 sangle_[k] = corrected_.angle[i];
+                sradius_[k] = std::sqrt(sx_[k] * sx_[k] + sy_[k] * sy_[k]);
             }
         }
     }, (double)stripes);
     for (size_t k = n; k < n + kPad; ++k)
     {
-        sx_[k] = sy_[k] = 0.f;
+        sx_[k] = sy_[k] = sradius_[k] = 0.f;
         sangle_[k] = 1e6f;
     }
     return std::sqrt(*std::max_element(maxR2.begin(), maxR2.end()));
@@ -239,17 +243,14 @@ void HoughAccumulator::voteRange(int begin, int end, float c, float s, float bet
 /* Stage A of the bounded vote: the cell and position within it of every point of the band (as
 voteRange computes them), stored in point order, and the count of points per nearest cell. A
 lane outside the band stores deadCell() and adds 0 to its count. */
-int HoughAccumulator::locateRange(Worker& w, int begin, int end, float c, float s, float beta, int m, int& loOut,
-                                  int& hiOut) const
+int HoughAccumulator::locateRange(Worker& w, const float* sx, const float* sy, const float* sa, int begin, int end,
+                                  float c, float s, float beta, int m, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
     const float maxAngle = (float)g_.maxAngle + 1e-6f;
     const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
     const float invStep = (float)(1.0 / g_.distanceStep);
     const float offset = (float)halfCells_;
-    const float* sx = sx_.data();
-    const float* sy = sy_.data();
-    const float* sa = sangle_.data();
     int* pd = w.pairCell.data();
     float* pf = w.pairFrac.data();
     ushort* counts = w.counts.data();
@@ -455,11 +456,29 @@ void HoughAccumulator::voteHot(Worker& w, int pairs, float* plane) const
     }
 }
 
+/* The bounded vote of one row over the points of @p runs (ranges of the arrays sx, sy, sa, in the
+order Algorithm 1 meets them): locate them, mark the cells that may reach the threshold, vote
+exactly for those. */
+void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, const float* sa,
+                                   const int (*runs)[2], int nruns, int row, float* plane, int& lo, int& hi) const
+{
+    const float c = g_.cosTable[row], s = g_.sinTable[row];
+    const float beta = (float)(row * g_.angleStep);
+    int pairs = 0;
+    for (int r = 0; r < nruns; ++r)
+        pairs = locateRange(w, sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+    if (hi < lo)
+        return;
+    markHot(w, lo, hi, pairs);
+    voteHot(w, pairs, plane);
+}
+
 /* One row of the plane. Without a threshold every point of the band votes (voteRange). With one,
 only the cells that can reach it need their exact votes, and most points have none near them:
 their weights (five divisions) and additions are skipped, at the cost of a first pass that only
 locates them (locateRange, markHot). Measured on building.png: a fifth to a third of the points
-of a row vote exactly. */
+of a row vote exactly. The rows of a group (prepareGroup) see only the points of their bands
+that may vote for a cell able to reach the threshold in one of the group's rows. */
 void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const
 {
     const float c = g_.cosTable[row], s = g_.sinTable[row];
@@ -490,13 +509,174 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
             voteRange(runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
         return;
     }
-    int pairs = 0;
-    for (int r = 0; r < nruns; ++r)
-        pairs = locateRange(w, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
-    if (hi < lo)
+    const int first = row - row % kGroupRows;
+    if (w.groupFirst != first)
+        prepareGroup(w, first);
+    if (!w.grouped)
+    {
+        boundedVote(w, sx_.data(), sy_.data(), sangle_.data(), runs, nruns, row, plane, lo, hi);
         return;
-    markHot(w, lo, hi, pairs);
-    voteHot(w, pairs, plane);
+    }
+    // The row's band is local bins row - first ... row - first + 2 band of the group: one run.
+    const int local[1][2] = { { w.gBinStart[row - first], w.gBinStart[row - first + 2 * band + 1] } };
+    boundedVote(w, w.gx.data(), w.gy.data(), w.gangle.data(), local, 1, row, plane, lo, hi);
+}
+
+/* Rows first ... first + kGroupRows - 1 bounded together, which spares most points of their bands
+the per-row work of the bounded vote. From the middle row m of the group, a point's distance d
+moves by at most its radius times the angle to any row of the group, so it votes in every row of
+the group within an interval of cells around its position at m. The number of intervals covering
+a cell bounds its votes in each row of the group (a weight is at most 1); only the points whose
+interval touches a cell whose bound reaches the threshold can vote for a cell that reaches it,
+and only those are kept for the rows of the group, in the order of the sorted arrays. Every cell
+that can reach the threshold then receives all its votes, in the order voteRow gives them, so the
+plane's cells that matter, hence the peaks, are the same bit for bit. Measured on building.png:
+... */
+void HoughAccumulator::prepareGroup(Worker& w, int first) const
+{
+    w.groupFirst = first;
+    w.grouped = false;
+    const int rows = g_.rows, band = g_.bandBins;
+    const int last = std::min(rows, first + kGroupRows) - 1;
+    const int localBins = last - first + 1 + 2 * band;
+    if (last == first || localBins > rows)
+        return;
+    // The group's bands: local bin j is global bin first - band + j, wrapped.
+    int runs[4][2], runLocal[4];
+    int nruns = 0, total = 0;
+    for (int j = 0; j < localBins && nruns < 4;)
+    {
+        int b = (first - band + j) % rows;
+        if (b < 0)
+            b += rows;
+        const int len = std::min(localBins - j, rows - b);
+        runs[nruns][0] = b;
+        runs[nruns][1] = b + len;
+        runLocal[nruns] = j;
+        total += binStart_[b + len] - binStart_[b];
+        ++nruns;
+        j += len;
+    }
+    if (total > 65535)
+        return;
+    const int mid = (first + last) / 2;
+    const float c = g_.cosTable[mid], s = g_.sinTable[mid];
+    const float invStep = (float)(1.0 / g_.distanceStep);
+    const float offset = (float)halfCells_;
+    /* Over the group's rows, within h of the middle row's angle, d' = -t (t the coordinate along
+    the line, |t'| <= radius), so |d - d(mid)| <= |t(mid)| h + radius h^2 / 2, in cells; with a
+    margin for the rounding of the float positions (relative 1e-6, and 0.05 of a cell). */
+    const double h = std::max(mid - first, last - mid) * g_.angleStep;
+    const float along = (float)(h / g_.distanceStep * (1.0 + 1e-6));
+    const float curve = (float)(h * h / 2.0 / g_.distanceStep * (1.0 + 1e-6));
+    const double margin = std::max(1e-3, 1.2e-7 * total);
+    const float level = (float)((w.threshold - 1e-3) / (1.0 + margin));
+    const int topCell = stride_ - 1;
+    if (w.gLo.size() < (size_t)total + 4)
+    {
+        w.gLo.resize(total + 4);
+        w.gHi.resize(total + 4);
+    }
+    if (w.coverDiff.size() < (size_t)stride_ + 1)
+        w.coverDiff.resize(stride_ + 1, 0);
+    if (w.reachPrefix.size() < (size_t)stride_ + 2)
+        w.reachPrefix.resize(stride_ + 2);
+    int* diff = w.coverDiff.data();
+    int* gLo = w.gLo.data();
+    int* gHi = w.gHi.data();
+    const float* sx = sx_.data();
+    const float* sy = sy_.data();
+    const float* sr = sradius_.data();
+    int minLo = topCell, maxHi = 0;
+    int u = 0;
+    for (int r = 0; r < nruns; ++r)
+    {
+        const int end = binStart_[runs[r][1]];
+        int k = binStart_[runs[r][0]];
+#if CV_SIMD128
+        const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vinv = v_setall_f32(invStep);
+        const v_float32x4 voffset = v_setall_f32(offset), valong = v_setall_f32(along), vcurve = v_setall_f32(curve);
+        const v_float32x4 vmargin = v_setall_f32(0.05f), zero = v_setzero_f32();
+        const v_int32x4 two = v_setall_s32(2), vzero = v_setzero_s32(), vtop = v_setall_s32(topCell - 1);
+        v_int32x4 vmin = v_setall_s32(minLo), vmax = v_setall_s32(maxHi);
+        for (; k + 4 <= end; k += 4, u += 4)
+        {
+            const v_float32x4 x = v_load(sx + k), y = v_load(sy + k);
+            const v_float32x4 pos = (zero - (vc * x + vs * y)) * vinv + voffset;
+            const v_float32x4 reach = v_abs(vc * y - vs * x) * valong + v_load(sr + k) * vcurve + vmargin;
+            const v_int32x4 lo = v_max(v_floor(pos - reach) - two, vzero);
+            const v_int32x4 hi = v_min(v_floor(pos + reach) + two, vtop);
+            v_store(gLo + u, lo);
+            v_store(gHi + u, hi);
+            vmin = v_min(vmin, lo);
+            vmax = v_max(vmax, hi);
+        }
+        minLo = v_reduce_min(vmin);
+        maxHi = v_reduce_max(vmax);
+#endif
+        for (; k < end; ++k, ++u)
+        {
+            const float pos = -(c * sx[k] + s * sy[k]) * invStep + offset;
+            const float reach = std::abs(c * sy[k] - s * sx[k]) * along + sr[k] * curve + 0.05f;
+            gLo[u] = std::max(0, (int)std::floor(pos - reach) - 2);
+            gHi[u] = std::min(topCell - 1, (int)std::floor(pos + reach) + 2);
+            minLo = std::min(minLo, gLo[u]);
+            maxHi = std::max(maxHi, gHi[u]);
+        }
+    }
+    for (int q = 0; q < total; ++q)
+    {
+        ++diff[gLo[q]];
+        --diff[gHi[q] + 1];
+    }
+    // reachPrefix[c - minLo]: cells in minLo .. c - 1 whose cover reaches the level.
+    int* prefix = w.reachPrefix.data();
+    int cover = 0, reaching = 0;
+    prefix[0] = 0;
+    for (int cell = minLo; cell <= maxHi; ++cell)
+    {
+        cover += diff[cell];
+        diff[cell] = 0;
+        reaching += (float)cover >= level;
+        prefix[cell - minLo + 1] = reaching;
+    }
+    diff[maxHi + 1] = 0;
+    if (reaching == 0)
+    {   // no cell of the group can reach the threshold: its rows receive no point
+        w.gBinStart.assign(localBins + 1, 0);
+        w.gx.assign(kPad, 0.f);
+        w.gy.assign(kPad, 0.f);
+        w.gangle.assign(kPad, 1e6f);
+        w.grouped = true;
+        return;
+    }
+    w.gBinStart.assign(localBins + 1, 0);
+    w.gx.resize(total + kPad);
+    w.gy.resize(total + kPad);
+    w.gangle.resize(total + kPad);
+    int kept = 0;
+    u = 0;
+    for (int r = 0; r < nruns; ++r)
+        for (int b = runs[r][0]; b < runs[r][1]; ++b)
+        {
+            w.gBinStart[runLocal[r] + (b - runs[r][0])] = kept;
+            for (int k = binStart_[b]; k < binStart_[b + 1]; ++k, ++u)
+            {
+                if (prefix[w.gHi[u] - minLo + 1] == prefix[w.gLo[u] - minLo])
+                    continue;
+                w.gx[kept] = sx_[k];
+                w.gy[kept] = sy_[k];
+                w.gangle[kept] = sangle_[k];
+                ++kept;
+            }
+        }
+    w.gBinStart[localBins] = kept;
+    for (int k = kept; k < kept + (int)kPad; ++k)
+    {
+        w.gx[k] = w.gy[k] = 0.f;
+        w.gangle[k] = 1e6f;
+    }
+    w.grouped = true;
 }
 
 namespace {
@@ -643,6 +823,7 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
     }
     // The dead cell may have been a hot cell of a larger plane.
     w.hot[deadCell()] = 0;
+    w.groupFirst = -1;
     float* buf[3] = { w.rowStorage.data(), w.rowStorage.data() + stride_, w.rowStorage.data() + 2 * stride_ };
     int lo[3] = { cells_, cells_, cells_ }, hi[3] = { -1, -1, -1 };
     auto voteInto = [&](int slot, int row) {
@@ -723,23 +904,33 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     deep), the plane is voted again keeping all. */
     const size_t keep = std::max<size_t>(1024, (size_t)maxLines * 64);
     /* The collection can also start at a threshold, the caller's hint, which lets voteRow skip
-    most exact votes. When the N-th line ends below it, the check below votes again in full: the
+    most exact votes. When the N-th line ends below it, the plane is voted again, first at half
+    the hint (a hint off by less than half still saves most exact votes), then keeping all: the
     same lines either way. */
-    votePlane(keep, std::max(0.f, thresholdHint));
-    lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
-    bool pruned = false;
-    float threshold = 0.f;
-    for (int b = 0; b < activeWorkers_; ++b)
-        if (workers_[b].pruned)
-        {
-            pruned = true;
-            threshold = std::max(threshold, workers_[b].threshold);
-        }
-    if (pruned && !((int)lines.size() == maxLines && lines.back().votes >= threshold))
+    float threshold = std::max(0.f, thresholdHint);
+    for (int attempt = 0;; ++attempt)
     {
-        ++fallbacks_;
-        votePlane(std::numeric_limits<size_t>::max() / 4, 0.f);
+        votePlane(keep, threshold);
         lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
+        bool pruned = false;
+        float reached = 0.f;
+        for (int b = 0; b < activeWorkers_; ++b)
+            if (workers_[b].pruned)
+            {
+                pruned = true;
+                reached = std::max(reached, workers_[b].threshold);
+            }
+        if (!pruned || ((int)lines.size() == maxLines && lines.back().votes >= reached))
+            break;
+        ++fallbacks_;
+        if (attempt == 0 && threshold > 0.f)
+            threshold *= 0.5f;
+        else
+        {
+            votePlane(std::numeric_limits<size_t>::max() / 4, 0.f);
+            lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
+            break;
+        }
     }
     double score = 0.0;
     for (const HoughPeak& l : lines)

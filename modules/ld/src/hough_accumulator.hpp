@@ -86,13 +86,26 @@ private:
         std::vector<uchar> hot;             // per cell: a cell within 2 may reach the threshold
         std::vector<int> pairCell;          // per point of the band: its cell, or deadCell()
         std::vector<float> pairFrac;        // and its position within the cell
+        // The row group being voted (prepareGroup): its first row, or -1, and the points of its
+        // bands that may vote for a cell able to reach the threshold, by local angle bin.
+        int groupFirst = -1;
+        bool grouped = false;               // false: the group's rows are voted as single rows
+        std::vector<float> gx, gy, gangle;  // the points kept, in the order of the sorted arrays
+        std::vector<int> gBinStart;         // local bin j (global first - bandBins + j) starts here
+        std::vector<int> gLo, gHi;          // per point of the group's bands: the cells it may touch
+        std::vector<int> coverDiff;         // per cell: +1 where an interval starts, -1 past its end
+        std::vector<int> reachPrefix;       // cells below a cell that may reach the threshold
     };
 
     float correctAndSort(const CenteredEdges& edges, double k1);
     void voteBlock(Worker& w, int firstRow, int endRow) const;
     void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
+    void prepareGroup(Worker& w, int firstRow) const;
     void voteRange(int begin, int end, float c, float s, float beta, float* plane, int& lo, int& hi) const;
-    int locateRange(Worker& w, int begin, int end, float c, float s, float beta, int m, int& lo, int& hi) const;
+    int locateRange(Worker& w, const float* sx, const float* sy, const float* sa, int begin, int end, float c,
+                    float s, float beta, int m, int& lo, int& hi) const;
+    void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
+                     int row, float* plane, int& lo, int& hi) const;
     void markHot(Worker& w, int lo, int hi, int pairs) const;
     void voteHot(Worker& w, int pairs, float* plane) const;
     //! A cell in the padding of a row, never hot: where the lanes of points outside the band go.
@@ -116,6 +129,7 @@ private:
     int maxBand_ = 0;                // most points in the band of one row
     std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
     std::vector<float> sx_, sy_, sangle_;
+    std::vector<float> sradius_;     // |(sx, sy)|: how far a point's distance moves with the angle
     std::vector<Worker> workers_;
     int activeWorkers_ = 0;
     std::vector<HoughPeak> peaks_;  // every worker's, for the selection

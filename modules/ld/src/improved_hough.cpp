@@ -88,7 +88,7 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
             nearest = j;
     if (nearest < 0 || (int)lines[nearest].size() < maxLines)
         return 0.f;
-    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.45 : 0.3;
+    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.9 : 0.7;
     return (float)(factor * lines[nearest].back().votes);
 }
 
