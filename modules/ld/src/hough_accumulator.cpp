@@ -523,15 +523,19 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
 }
 
 /* Rows first ... first + kGroupRows - 1 bounded together, which spares most points of their bands
-the per-row work of the bounded vote. From the middle row m of the group, a point's distance d
-moves by at most its radius times the angle to any row of the group, so it votes in every row of
-the group within an interval of cells around its position at m. The number of intervals covering
-a cell bounds its votes in each row of the group (a weight is at most 1); only the points whose
-interval touches a cell whose bound reaches the threshold can vote for a cell that reaches it,
-and only those are kept for the rows of the group, in the order of the sorted arrays. Every cell
-that can reach the threshold then receives all its votes, in the order voteRow gives them, so the
-plane's cells that matter, hence the peaks, are the same bit for bit. Measured on building.png:
-... */
+the per-row work of the bounded vote. From the middle row of the group, a point's distance d moves
+by a bounded amount over the group's angles (see below), so in every row of the group it votes
+within an interval of cells around its position at the middle row. The number of intervals
+covering a cell bounds its votes in each row of the group (a weight is at most 1). Only the points
+whose interval touches a cell whose bound reaches the threshold can vote for a cell that reaches
+it, or have a nearest cell within 2 of one (the points voteHot votes), and only those are kept for
+the rows of the group, in the order of the sorted arrays: each row then votes exactly the
+additions, in the same order, that it votes from all the points, and the plane is the same bit
+for bit (FastSearch tests compare with votes from scratch). Measured: building.png keeps 40 to
+60 % of the points of a group's bands, the cell loops of markHot and collectPeaks shrink with the
+rows' ranges (a fifth of the time before, 2 % after), and the Hough stage takes 58 ms instead of
+91 ms; 24 MP 1.48 s instead of 2.30 s. Groups of 4 rows bound more tightly but cost more passes
+(building.png: 86 ms), 16 rows loosely (1920x1080: no faster than 8). */
 void HoughAccumulator::prepareGroup(Worker& w, int first) const
 {
     w.groupFirst = first;
