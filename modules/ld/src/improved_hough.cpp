@@ -78,7 +78,10 @@ namespace {
 /* The votes of the N-th line at the nearest scored p, scaled by how far it is: a threshold the N-th
 line of grid index i very likely passes (HoughAccumulator::vote). It changes little over 0.1 of p
 (building.png: 60 to 63 over the whole grid) but up to 1.7 times over 0.5 near a sharp optimum
-(a rendered 24 MP facade: 746, then 451 at 1.5 of p further); 0 when no neighbour has N lines. */
+(a rendered 24 MP facade: 746, then 451 at 1.5 of p further); 0 when no neighbour has N lines.
+A hint too high costs a second vote at half of it, too low exact votes that a higher one skips
+(prepareGroup keeps fewer points): 0.8 and 0.6 measured best among 0.45 to 0.95 on building.png
+and rendered 0.76 to 8 MP scenes (0.45 and 0.3 before the row groups: 25 % slower with them). */
 float thresholdHint(int i, const std::vector<double>& grid, const std::vector<double>& scores,
                     const std::vector<std::vector<HoughLine>>& lines, int maxLines)
 {
@@ -88,7 +91,7 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
             nearest = j;
     if (nearest < 0 || (int)lines[nearest].size() < maxLines)
         return 0.f;
-    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.9 : 0.7;
+    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.8 : 0.6;
     return (float)(factor * lines[nearest].back().votes);
 }
 
