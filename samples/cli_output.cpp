@@ -198,13 +198,19 @@ Mat drawScorePlot(const ld::EstimationReport& report)
     }
     rectangle(plot, Point(left, top), Point(width - right, height - bottom), black, 1);
 
-    std::vector<Point> curve;
+    // The scored values as dots, joined only where both neighbours on the grid were scored: the
+    // coarse-to-fine search leaves values out (NaN), and a line across them would invent scores.
+    int scored = 0;
     for (size_t i = 0; i < ps.size(); ++i)
-        if (std::isfinite(scores[i]))
-            curve.emplace_back(cvRound(X(ps[i])), cvRound(Y(scores[i])));
-    polylines(plot, curve, false, blue, 2, LINE_AA);
-    for (const Point& c : curve)
+    {
+        if (!std::isfinite(scores[i]))
+            continue;
+        ++scored;
+        const Point c(cvRound(X(ps[i])), cvRound(Y(scores[i])));
+        if (i + 1 < ps.size() && std::isfinite(scores[i + 1]))
+            line(plot, c, Point(cvRound(X(ps[i + 1])), cvRound(Y(scores[i + 1]))), blue, 2, LINE_AA);
         circle(plot, c, 3, blue, FILLED, LINE_AA);
+    }
 
     // p0 (the best grid value) and the refined p
     for (size_t i = 0; i < ps.size(); ++i)
@@ -218,7 +224,7 @@ Mat drawScorePlot(const ld::EstimationReport& report)
     }
     char title[128];
     std::snprintf(title, sizeof title, "Hough score per p (Figure 1): p0 = %.2f, refined p = %.4f", report.p0, report.p);
-    putText(plot, title, Point(left, 32), FONT_HERSHEY_SIMPLEX, 0.6, black, 1, LINE_AA);
+    putText(plot, title, Point(left, 24), FONT_HERSHEY_SIMPLEX, 0.6, black, 1, LINE_AA);
     putText(plot, "p (normalised distortion parameter)", Point(width / 2 - 150, height - 20), FONT_HERSHEY_SIMPLEX, 0.6,
             black, 1, LINE_AA);
     // The vertical axis label is drawn horizontally, then turned into the left margin.
@@ -227,8 +233,10 @@ Mat drawScorePlot(const ld::EstimationReport& report)
     Mat rotated;
     rotate(label, rotated, ROTATE_90_COUNTERCLOCKWISE);
     rotated.copyTo(plot(Rect(4, top, rotated.cols, rotated.rows)));
-    putText(plot, "o  p0 (best of the grid)   - -  refined p", Point(width - right - 290, top + 20),
-            FONT_HERSHEY_SIMPLEX, 0.45, black, 1, LINE_AA);
+    std::string legend = "o  p0 (best of the grid)   - -  refined p";
+    if (scored < (int)ps.size())
+        legend += format("   coarse-to-fine search: %d of %d values scored", scored, (int)ps.size());
+    putText(plot, legend, Point(left, top - 6), FONT_HERSHEY_SIMPLEX, 0.42, black, 1, LINE_AA);
     return plot;
 }
 

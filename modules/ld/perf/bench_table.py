@@ -12,14 +12,14 @@ import statistics
 import sys
 
 # The targets (2-core machine, Release build).
-# BM_Estimate runs the coarse-to-fine search of p (fastSearch = true), BM_EstimateExhaustive the
-# default exhaustive one.
+# BM_Estimate runs the default coarse-to-fine search of p (fastSearch = true), BM_EstimateExhaustive
+# the paper's exhaustive one.
 TARGETS_MS = {
-    "BM_Estimate/-1": ("estimate on building.png, median (fastSearch)", 60.0),
-    "BM_EstimateExhaustive/-1": ("estimate on building.png, median (exhaustive search, the default)", 60.0),
-    "BM_Estimate/2": ("estimate at 1920x1080 (fastSearch)", 120.0),
+    "BM_Estimate/-1": ("estimate on building.png, median (default search)", 60.0),
+    "BM_EstimateExhaustive/-1": ("estimate on building.png, median (exhaustive search)", 60.0),
+    "BM_Estimate/2": ("estimate at 1920x1080 (default search)", 120.0),
     "BM_EstimateExhaustive/2": ("estimate at 1920x1080 (exhaustive)", 120.0),
-    "BM_Estimate/4": ("estimate at 6000x4000, 24 MP (fastSearch)", 1500.0),
+    "BM_Estimate/4": ("estimate at 6000x4000, 24 MP (default search)", 1500.0),
     "BM_EstimateExhaustive/4": ("estimate at 6000x4000, 24 MP (exhaustive)", 1500.0),
 }
 MAP_TARGET_MS = 10.0          # map creation at 1920x1080
@@ -140,9 +140,9 @@ def main():
 
     p("### Growth with image size (rendered facade, p = 1.23)")
     p("")
-    stages = [("BM_Stage1_Edges", "edges"), ("BM_Stage2_HoughFast", "Hough (fastSearch)"),
+    stages = [("BM_Stage1_Edges", "edges"), ("BM_Stage2_HoughFast", "Hough (default search)"),
               ("BM_Stage2_HoughExhaustive", "Hough (exhaustive)"), ("BM_Stage2_Association", "association"),
-              ("BM_Stage3_NewtonRound", "one Newton round"), ("BM_Estimate", "estimate (fastSearch)"),
+              ("BM_Stage3_NewtonRound", "one Newton round"), ("BM_Estimate", "estimate (default search)"),
               ("BM_EstimateExhaustive", "estimate (exhaustive)")]
     p("| stage | " + " | ".join(SIZE_NAMES) + " |")
     p("| --- |" + " --- |" * len(SIZE_NAMES))

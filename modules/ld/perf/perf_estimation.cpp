@@ -151,8 +151,8 @@ void estimate(benchmark::State& state, bool fast)
     state.counters["p"] = rep.p;
     state.counters["lines"] = rep.numLines;
 }
-// BM_Estimate: the coarse-to-fine search of p (fastSearch); BM_EstimateExhaustive: every p of the
-// grid, the default of EstimationParams (the paper's Algorithm 1).
+// BM_Estimate: the coarse-to-fine search of p, the default of EstimationParams (fastSearch);
+// BM_EstimateExhaustive: every p of the grid (the paper's Algorithm 1).
 void BM_Estimate(benchmark::State& state) { estimate(state, true); }
 void BM_EstimateExhaustive(benchmark::State& state) { estimate(state, false); }
 BENCHMARK(BM_Estimate)->Apply(imageArgs);
