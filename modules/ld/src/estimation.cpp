@@ -60,9 +60,8 @@ const double kExtendedTolerance = 1e-5;
 
 //! The lines of @p base refitted at @p model, their points re-associated with @p model, and the
 //! inconsistent lines dropped.
-std::vector<DetectedLine> reassociate(const std::vector<Point2f>& points, const std::vector<float>& orientations,
-                                      const std::vector<DetectedLine>& base, const DivisionModel& model,
-                                      const EstimationParams& params)
+std::vector<DetectedLine> reassociate(const detail::AssociationInput& edges, const std::vector<DetectedLine>& base,
+                                      const DivisionModel& model, const EstimationParams& params)
 {
     std::vector<HoughLine> refitted;
     refitted.reserve(base.size());
@@ -72,7 +71,7 @@ std::vector<DetectedLine> reassociate(const std::vector<Point2f>& points, const 
         h.votes = l.line.votes;
         refitted.push_back(h);
     }
-    std::vector<DetectedLine> again = associateEdgePoints(points, orientations, model, refitted, params);
+    std::vector<DetectedLine> again = detail::associate(edges, model, refitted, params);
     dropInconsistentLines(again, model);
     return again;
 }
@@ -115,7 +114,7 @@ E (Equation 11) itself on the lines that are left: the model returned is E's min
 
 Starts from @p model0 (p0 about the image centre) with the lines of @p base (associated at p0,
 before any was dropped); @p lines receives the final ones. */
-RefinementResult refineExtendedModel(const std::vector<Point2f>& points, const std::vector<float>& orientations,
+RefinementResult refineExtendedModel(const detail::AssociationInput& edges,
                                      const std::vector<DetectedLine>& base, const DivisionModel& model0, Size size,
                                      const EstimationParams& params, std::vector<DetectedLine>& lines,
                                      std::vector<String>& warnings)
@@ -143,7 +142,7 @@ RefinementResult refineExtendedModel(const std::vector<Point2f>& points, const s
         }
         if (round == kMaxAssociationRounds)
             break;
-        std::vector<DetectedLine> again = reassociate(points, orientations, current, model, params);
+        std::vector<DetectedLine> again = reassociate(edges, current, model, params);
         if (again.empty())
         {
             settled = true; // nothing better to associate: current and res still belong together
@@ -217,7 +216,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
 
     t = detail::nowMs();
     const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, report.rMax);
-    std::vector<DetectedLine> lines = associateEdgePoints(points, orientations, model0, hough.lines, params);
+    const detail::AssociationInput edges(points, orientations);
+    std::vector<DetectedLine> lines = detail::associate(edges, model0, hough.lines, params);
     report.timings.association = detail::nowMs() - t;
     if (lines.empty())
         noLinesFound(report, "no line has enough aligned edge points to stand out from chance (min-length, "
@@ -247,16 +247,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     int totalIterations = refined.iterations;
     for (int round = 0; round < kMaxAssociationRounds; ++round)
     {
-        std::vector<HoughLine> refitted;
-        refitted.reserve(lines.size());
-        for (const DetectedLine& l : lines)
-        {
-            HoughLine h = detail::fitCorrectedLine(l.points, refined.model);
-            h.votes = l.line.votes;
-            refitted.push_back(h);
-        }
-        std::vector<DetectedLine> again = associateEdgePoints(points, orientations, refined.model, refitted, params);
-        dropInconsistentLines(again, refined.model);
+        std::vector<DetectedLine> again = reassociate(edges, lines, refined.model, params);
         if (again.empty())
             break;
         const double pStart = refined.p;
@@ -283,7 +274,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     }
     else if (params.model != MODEL_K1)
     {
-        report.ceres = refineExtendedModel(points, orientations, associatedAtP0, model0, size, params, lines,
+        report.ceres = refineExtendedModel(edges, associatedAtP0, model0, size, params, lines,
                                            report.warnings);
         chosen = report.ceres;
         // p and k1 of the report refer to r_max about the refined centre (Equation 5).

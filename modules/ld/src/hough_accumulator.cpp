@@ -658,20 +658,24 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
     w.gx.resize(total + kPad);
     w.gy.resize(total + kPad);
     w.gangle.resize(total + kPad);
+    // Every point is written and the next slot taken only if it is kept: about half are, at
+    // random, and a branch on it would mispredict half the time.
     int kept = 0;
     u = 0;
+    float* gxOut = w.gx.data();
+    float* gyOut = w.gy.data();
+    float* gaOut = w.gangle.data();
+    const float* sa = sangle_.data();
     for (int r = 0; r < nruns; ++r)
         for (int b = runs[r][0]; b < runs[r][1]; ++b)
         {
             w.gBinStart[runLocal[r] + (b - runs[r][0])] = kept;
             for (int k = binStart_[b]; k < binStart_[b + 1]; ++k, ++u)
             {
-                if (prefix[w.gHi[u] - minLo + 1] == prefix[w.gLo[u] - minLo])
-                    continue;
-                w.gx[kept] = sx_[k];
-                w.gy[kept] = sy_[k];
-                w.gangle[kept] = sangle_[k];
-                ++kept;
+                gxOut[kept] = sx[k];
+                gyOut[kept] = sy[k];
+                gaOut[kept] = sa[k];
+                kept += prefix[gHi[u] - minLo + 1] != prefix[gLo[u] - minLo];
             }
         }
     w.gBinStart[localBins] = kept;

@@ -172,6 +172,10 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
 
     double t = detail::nowMs();
     const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, rMax);
+    std::vector<detail::AssociationInput> edges;
+    edges.reserve(n);
+    for (size_t i = 0; i < n; ++i)
+        edges.emplace_back(data[i].points, data[i].orientations);
     for (size_t i = 0; i < n; ++i)
     {
         ImageData& d = data[i];
@@ -180,7 +184,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         std::vector<HoughLine> atP0 = d.hough.lines;
         if (std::abs(d.hough.p0 - p0) > 1e-12)
             houghScoreAtP(d.points, d.orientations, size, p0, params, atP0);
-        d.lines = associateEdgePoints(d.points, d.orientations, model0, atP0, params);
+        d.lines = detail::associate(edges[i], model0, atP0, params);
     }
     joint.timings.association = detail::nowMs() - t;
     if (pooled(data).empty())
@@ -211,7 +215,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
                 h.votes = l.line.votes;
                 refitted.push_back(h);
             }
-            again[i].lines = associateEdgePoints(data[i].points, data[i].orientations, refined.model, refitted, params);
+            again[i].lines = detail::associate(edges[i], refined.model, refitted, params);
         }
         dropInconsistentLines(again, refined.model);
         const std::vector<DetectedLine> all = pooled(again);

@@ -63,15 +63,37 @@ inline int lowestBit(uint64 m)
 
 } // namespace
 
-std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orientations, const DivisionModel& model,
-                                              const std::vector<HoughLine>& lines, const EstimationParams& params)
+namespace detail {
+
+AssociationInput::AssociationInput(InputArray points, InputArray orientations)
+    : pts(readPoints(points, "points"))
 {
-    params.validate();
-    const std::vector<Point2f> pts = detail::readPoints(points, "points");
-    const std::vector<float> angles = detail::readScalars(orientations, "orientations");
+    const std::vector<float> angles = readScalars(orientations, "orientations");
     if (pts.size() != angles.size())
         CV_Error_(Error::StsUnmatchedSizes, ("points (%d) and orientations (%d) must have the same length",
                                              (int)pts.size(), (int)angles.size()));
+    cosAngle.resize(angles.size());
+    sinAngle.resize(angles.size());
+    for (size_t i = 0; i < angles.size(); ++i)
+    {
+        cosAngle[i] = std::cos(angles[i]);
+        sinAngle[i] = std::sin(angles[i]);
+    }
+    if (pts.empty())
+        return;
+    // Edge density over the region the edges cover (the image, as far as the association knows).
+    const Rect2f box = boundingRect(pts);
+    const double area = std::max(1.0, (double)box.width * box.height);
+    density = (double)pts.size() / area;
+    diagonal = std::hypot(box.width, box.height);
+}
+
+std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionModel& model,
+                                    const std::vector<HoughLine>& lines, const EstimationParams& params)
+{
+    const std::vector<Point2f>& pts = in.pts;
+    const std::vector<float>& cosAngle = in.cosAngle;
+    const std::vector<float>& sinAngle = in.sinAngle;
     std::vector<DetectedLine> result;
     if (lines.empty() || pts.empty())
         return result;
@@ -87,11 +109,7 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         lineAngle[j] = lines[j].angle;
     }
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
-    // Edge density over the region the edges cover (the image, as far as this function knows).
-    const Rect2f box = boundingRect(pts);
-    const double area = std::max(1.0, (double)box.width * box.height);
-    const double density = (double)pts.size() / area;
-    const double diagonal = std::hypot(box.width, box.height);
+    const double density = in.density, diagonal = in.diagonal;
     const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
                          (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
     const float fk1 = (float)model.k1, fk2 = (float)model.k2;
@@ -126,7 +144,7 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
             if (dist > bestDist)
                 return;
             if (angle < 0.f)
-                angle = detail::correctedOrientation(ux, uy, std::cos(angles[i]), std::sin(angles[i]), r2, g, fk1, fk2);
+                angle = detail::correctedOrientation(ux, uy, cosAngle[i], sinAngle[i], r2, g, fk1, fk2);
             if (detail::orientationDistance(angle, lineAngle[j]) > maxAngle)
                 return;
             bestDist = dist;
@@ -257,7 +275,7 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         int positive = 0;
         for (size_t q = 0; q < m.size(); ++q)
         {
-            side[q] = nx[j] * std::cos(angles[m[q]]) + ny[j] * std::sin(angles[m[q]]) > 0;
+            side[q] = nx[j] * cosAngle[m[q]] + ny[j] * sinAngle[m[q]] > 0;
             positive += side[q];
         }
         const bool keepPositive = 2 * positive >= (int)m.size();
@@ -274,6 +292,15 @@ std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orie
         result.push_back(std::move(dl));
     }
     return result;
+}
+
+} // namespace detail
+
+std::vector<DetectedLine> associateEdgePoints(InputArray points, InputArray orientations, const DivisionModel& model,
+                                              const std::vector<HoughLine>& lines, const EstimationParams& params)
+{
+    params.validate();
+    return detail::associate(detail::AssociationInput(points, orientations), model, lines, params);
 }
 
 } // namespace ld

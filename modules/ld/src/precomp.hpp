@@ -30,6 +30,22 @@ HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionMod
 //! Validates the parameters and the image size the Hough stage works on.
 void checkImageSize(Size imageSize, const char* argName);
 
+/** The edge points as the association (stage 2b) reads them, prepared once: an estimate
+associates them nine times or more (once at p0, then in every round of stage 3). */
+struct AssociationInput
+{
+    //! Validates and copies; the cosine and sine of each orientation, and the edge density and
+    //! diagonal of the region the points cover (for the significance test), are computed here.
+    AssociationInput(InputArray points, InputArray orientations);
+    std::vector<Point2f> pts;
+    std::vector<float> cosAngle, sinAngle;
+    double density = 0.0, diagonal = 0.0;
+};
+
+//! associateEdgePoints on prepared points; @p params must be valid.
+std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionModel& model,
+                                    const std::vector<HoughLine>& lines, const EstimationParams& params);
+
 } // namespace detail
 } // namespace ld
 } // namespace cv
