@@ -634,15 +634,18 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
         --diff[gHi[q] + 1];
     }
     // reachPrefix[c - minLo]: cells in minLo .. c - 1 whose cover reaches the level.
+    // The cover is an integer: it reaches the level when it reaches the level's ceiling.
     int* prefix = w.reachPrefix.data();
+    const int levelCount = (int)std::min(std::ceil((double)level), (double)std::numeric_limits<int>::max());
     int cover = 0, reaching = 0;
     prefix[0] = 0;
+    int* prefixOut = prefix + 1;
     for (int cell = minLo; cell <= maxHi; ++cell)
     {
         cover += diff[cell];
         diff[cell] = 0;
-        reaching += (float)cover >= level;
-        prefix[cell - minLo + 1] = reaching;
+        reaching += cover >= levelCount;
+        prefixOut[cell - minLo] = reaching;
     }
     diff[maxHi + 1] = 0;
     if (reaching == 0)
