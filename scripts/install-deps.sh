@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs what ld builds and tests with, from Debian's packages (bookworm) and, for the Python
+# Installs what ld builds and tests with (and GNU time, for the peak memory of the benchmarks),
+# from Debian's packages (bookworm) and, for the Python
 # binding's tests, numpy and pytest from the Python package index.
 set -euo pipefail
 SUDO=""
@@ -9,7 +10,7 @@ $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends \
     cmake make g++ gcc pkg-config ca-certificates \
     libopencv-dev libeigen3-dev libceres-dev libgtest-dev libbenchmark-dev \
-    python3 python3-pip >/dev/null
+    python3 python3-pip time >/dev/null
 # numpy and pytest for the Python binding (capi/python); a system-wide pip may need the flag.
 if ! python3 -c 'import numpy, pytest' 2>/dev/null; then
     python3 -m pip install -q numpy pytest 2>/dev/null || python3 -m pip install -q --break-system-packages numpy pytest
