@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what ld builds and tests with (and GNU time, for the peak memory of the benchmarks),
-# from Debian's packages (bookworm) and, for the Python
-# binding's tests, numpy and pytest from the Python package index.
+# from Debian's packages (bookworm) and, for the Python binding's tests, numpy and pytest from the
+# Python package index.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO="sudo"; fi
