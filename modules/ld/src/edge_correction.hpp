@@ -69,28 +69,6 @@ inline float correctedOrientation(float ux, float uy, float nx, float ny, float 
     return a;
 }
 
-//! Corrects every point and its normal with the division model (k1, k2), with the C library's
-//! atan2: the reference the fast path below is measured against, and what the association uses.
-inline void correctEdges(const CenteredEdges& in, double k1, double k2, CorrectedEdges& out)
-{
-    const size_t n = in.size();
-    out.resize(n);
-    float maxR2 = 0.f;
-    const float fk1 = (float)k1, fk2 = (float)k2;
-    for (size_t i = 0; i < n; ++i)
-    {
-        const float ux = in.ux[i], uy = in.uy[i];
-        const float r2 = ux * ux + uy * uy;
-        const float g = 1.f / (1.f + fk1 * r2 + fk2 * r2 * r2);
-        const float hx = ux * g, hy = uy * g;
-        out.x[i] = hx;
-        out.y[i] = hy;
-        maxR2 = std::max(maxR2, hx * hx + hy * hy);
-        out.angle[i] = correctedOrientation(ux, uy, in.nx[i], in.ny[i], r2, g, fk1, fk2);
-    }
-    out.maxRadius = std::sqrt(maxR2);
-}
-
 /* atan(t) on |t| <= tan(pi/8) as t + t^3 P(t^2). The coefficients are a minimax fit made for ld
 (Lawson iterations on 4000 Chebyshev nodes); the fit errs by 5e-9 rad and float evaluation by
 2.3e-8, so the folded angle below is within 1e-7 rad of atan2 (under one float ulp of pi): a point
@@ -195,17 +173,6 @@ inline float correctRangeForVoting(const CenteredEdges& in, double k1, size_t be
         oa[i] = foldedAtan2Poly(ny[i] - mu * x, nx[i] + mu * y);
     }
     return maxR2;
-}
-
-//! Difference of two line orientations in [0, pi), modulo pi, in [0, pi/2].
-inline double orientationDistance(double a, double b)
-{
-    double d = std::abs(a - b);
-    // fmod(d, pi) for d in [0, 2 pi): d - pi is exact there (Sterbenz), and fmod is exact too.
-    // Float angles folded below (float)pi can exceed CV_PI by a few 1e-8, hence the test.
-    if (d >= CV_PI)
-        d = d < 2 * CV_PI ? d - CV_PI : std::fmod(d, CV_PI);
-    return std::min(d, CV_PI - d);
 }
 
 } // namespace detail

@@ -100,15 +100,14 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
 
     // Lines in centred coordinates: n . u + e = 0 with e = d + n . c.
     const size_t nl = lines.size();
-    std::vector<double> nx(nl), ny(nl), e(nl), lineAngle(nl);
+    std::vector<double> nx(nl), ny(nl), e(nl);
     for (size_t j = 0; j < nl; ++j)
     {
         nx[j] = std::cos(lines[j].angle);
         ny[j] = std::sin(lines[j].angle);
         e[j] = lines[j].distance + nx[j] * model.center.x + ny[j] * model.center.y;
-        lineAngle[j] = lines[j].angle;
     }
-    const double maxAngle = params.maxAngle * CV_PI / 180.0;
+    const double sinMaxAngle = std::sin(params.maxAngle * CV_PI / 180.0);
     const double density = in.density, diagonal = in.diagonal;
     const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
                          (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
@@ -132,9 +131,11 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
     auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates,
                          std::vector<std::vector<int>>& members) {
         const double hx = hxf, hy = hyf;
-        // The corrected orientation costs three transcendental functions and matters only for
-        // points within max_d of some line: it is computed for those alone.
-        float angle = -1.f;
+        // The corrected normal (detail::correctedOrientation's, unnormalised) matters only for
+        // points within max_d of some line: it is computed for those alone. Its orientation is
+        // within max_angle of the line's, modulo pi, when the sine of the angle between them is at
+        // most sin(max_angle): no arctangent needed.
+        double cnx = 0.0, cny = 0.0, cnorm = -1.0;
         // The paper leaves open whether a point may join several lines; it joins the nearest
         // only, so that no point weighs twice in E(p) (Equation 11).
         int bestLine = -1;
@@ -143,9 +144,15 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
             const double dist = std::abs(nx[j] * hx + ny[j] * hy + e[j]);
             if (dist > bestDist)
                 return;
-            if (angle < 0.f)
-                angle = detail::correctedOrientation(ux, uy, cosAngle[i], sinAngle[i], r2, g, fk1, fk2);
-            if (detail::orientationDistance(angle, lineAngle[j]) > maxAngle)
+            if (cnorm < 0.0)
+            {
+                const double ut = -(double)ux * sinAngle[i] + (double)uy * cosAngle[i];
+                const double mu = -(2.0 * fk1 + 4.0 * fk2 * r2) * g * ut;
+                cnx = cosAngle[i] + mu * uy;
+                cny = sinAngle[i] - mu * ux;
+                cnorm = std::hypot(cnx, cny);
+            }
+            if (std::abs(cnx * ny[j] - cny * nx[j]) > sinMaxAngle * cnorm)
                 return;
             bestDist = dist;
             bestLine = (int)j;
