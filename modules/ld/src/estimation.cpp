@@ -1,5 +1,6 @@
 // The whole estimate (stages 1-3 of Table 1): image -> division model, with its report.
 #include "precomp.hpp"
+#include "refinement_rounds.hpp"
 #include "ld_config.hpp"
 #include "ceres_refinement_detail.hpp"
 
@@ -13,24 +14,11 @@ EstimationReport::EstimationReport()
 
 namespace {
 
-//! Rounds of re-association and refinement after the first refinement (see stage 3 below).
-const int kMaxAssociationRounds = 8;
-//! They stop when p moves less than this between two rounds.
-const double kAssociationTolerance = 1e-6;
-//! A refined p this close to the fold -0.5, or this far above p_max, means the lines were not lines.
-const double kFoldMargin = 0.01;
-const double kBeyondRange = 1.0;
-//! ... and so does a refined p farther than this from the Hough's p0 (or 3 grid steps if more).
-const double kMaxRefineShift = 0.5;
-//! A line whose residual is this many times the median one is inconsistent (see below).
-const double kOutlierFactor = 4.0;
-//! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
-const double kStraightEnough = 0.02;
 
 /** Drops the lines whose points are far less straight than the others' at @p model: two distinct
 edges that happen to lie within max_d of one Hough line, or a curved edge, would otherwise pull p
 with their large residuals (least squares has no defence against them). A line goes when its mean
-squared residual exceeds kOutlierFactor times the median over all lines and kStraightEnough. */
+squared residual exceeds kOutlierFactor times the median over all lines and kStraightEnough (refinement_rounds.hpp). */
 void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel& model)
 {
     if (lines.size() < 3)
@@ -40,7 +28,7 @@ void dropInconsistentLines(std::vector<DetectedLine>& lines, const DivisionModel
         residual[j] = straightnessError({ lines[j] }, model);
     std::vector<double> sorted = residual;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double limit = std::max(kOutlierFactor * sorted[sorted.size() / 2], kStraightEnough);
+    const double limit = std::max(detail::kOutlierFactor * sorted[sorted.size() / 2], detail::kStraightEnough);
     std::vector<DetectedLine> kept;
     for (size_t j = 0; j < lines.size(); ++j)
         if (residual[j] <= limit)
@@ -63,15 +51,7 @@ const double kExtendedTolerance = 1e-5;
 std::vector<DetectedLine> reassociate(const detail::AssociationInput& edges, const std::vector<DetectedLine>& base,
                                       const DivisionModel& model, const EstimationParams& params)
 {
-    std::vector<HoughLine> refitted;
-    refitted.reserve(base.size());
-    for (const DetectedLine& l : base)
-    {
-        HoughLine h = detail::fitCorrectedLine(l.points, model);
-        h.votes = l.line.votes;
-        refitted.push_back(h);
-    }
-    std::vector<DetectedLine> again = detail::associate(edges, model, refitted, params);
+    std::vector<DetectedLine> again = detail::associate(edges, model, detail::refittedLines(base, model), params);
     dropInconsistentLines(again, model);
     return again;
 }
@@ -126,7 +106,7 @@ RefinementResult refineExtendedModel(const detail::AssociationInput& edges,
     RefinementResult res;
     int iterations = 0;
     bool settled = false;
-    for (int round = 0; round <= kMaxAssociationRounds; ++round)
+    for (int round = 0; round <= detail::kMaxAssociationRounds; ++round)
     {
         const RefinementResult robust =
             detail::refineDivisionModelCeres(current, model, size, params.model, params, robustScale(current, model));
@@ -140,7 +120,7 @@ RefinementResult refineExtendedModel(const detail::AssociationInput& edges,
             settled = true;
             break;
         }
-        if (round == kMaxAssociationRounds)
+        if (round == detail::kMaxAssociationRounds)
             break;
         std::vector<DetectedLine> again = reassociate(edges, current, model, params);
         if (again.empty())
@@ -154,7 +134,7 @@ RefinementResult refineExtendedModel(const detail::AssociationInput& edges,
         warnings.push_back(format("the %s model and the association of points to lines did not settle in %d rounds; "
                                   "the model is the last round's",
                                   params.model == MODEL_K1_CENTER ? "k1-center" : "k1k2-center",
-                                  kMaxAssociationRounds + 1));
+                                  detail::kMaxAssociationRounds + 1));
     // E(p0) over the final lines, as for the one-parameter refinement.
     res.error0 = straightnessError(current, model0);
     res.iterations = iterations;
@@ -245,7 +225,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     double lastStart = hough.p0; // start of the solve that gave `refined` on `lines`
     RefinementResult refined = refineK1(lines, hough.p0);
     int totalIterations = refined.iterations;
-    for (int round = 0; round < kMaxAssociationRounds; ++round)
+    for (int round = 0; round < detail::kMaxAssociationRounds; ++round)
     {
         std::vector<DetectedLine> again = reassociate(edges, lines, refined.model, params);
         if (again.empty())
@@ -257,7 +237,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         lines = std::move(again);
         refined = next;
         lastStart = pStart;
-        if (change <= kAssociationTolerance)
+        if (change <= detail::kAssociationTolerance)
             break;
     }
     // E(p0) over the final lines, so that E(p0) and E(p) compare the same points (Table 4).
@@ -291,8 +271,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     // refinement to the fold p = -0.5 (Equation 8) or far past the searched range.
     // The Hough grid puts p0 within half a step of the best p when the lines are lines; a
     // refinement that travels several steps away found something else to straighten.
-    const double maxShift = std::max(kMaxRefineShift, 3.0 * params.pStep);
-    if (chosen.p < kFoldMargin - 0.5 || chosen.p > params.pMax + kBeyondRange ||
+    const double maxShift = std::max(detail::kMaxRefineShift, 3.0 * params.pStep);
+    if (chosen.p < detail::kFoldMargin - 0.5 || chosen.p > params.pMax + detail::kBeyondRange ||
         (params.model == MODEL_K1 && std::abs(chosen.p - hough.p0) > maxShift))
     {
         report.p = chosen.p;

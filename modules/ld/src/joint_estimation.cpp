@@ -1,21 +1,15 @@
 // One division model from several images of the same camera, built from the public stage
 // functions (edges, Hough, association, refinement) with the images pooled.
 #include "precomp.hpp"
+#include "refinement_rounds.hpp"
 
 namespace cv {
 namespace ld {
 
 namespace {
 
-// The constants and the line-rejection rule are those of estimateDivisionModel (estimation.cpp),
-// so that a joint estimate of one image is that image's estimate.
-const int kMaxAssociationRounds = 8;
-const double kAssociationTolerance = 1e-6;
-const double kFoldMargin = 0.01;
-const double kBeyondRange = 1.0;
-const double kMaxRefineShift = 0.5;
-const double kOutlierFactor = 4.0;
-const double kStraightEnough = 0.02;
+// The constants and the line-rejection rule are those of estimateDivisionModel
+// (refinement_rounds.hpp), so that a joint estimate of one image is that image's estimate.
 
 //! One image's share of the estimate.
 struct ImageData
@@ -47,7 +41,7 @@ void dropInconsistentLines(std::vector<ImageData>& data, const DivisionModel& mo
     if (all.size() < 3)
         return;
     std::nth_element(all.begin(), all.begin() + all.size() / 2, all.end());
-    const double limit = std::max(kOutlierFactor * all[all.size() / 2], kStraightEnough);
+    const double limit = std::max(detail::kOutlierFactor * all[all.size() / 2], detail::kStraightEnough);
     for (size_t i = 0; i < data.size(); ++i)
     {
         std::vector<DetectedLine> kept;
@@ -201,21 +195,14 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     double lastStart = p0;
     RefinementResult refined = refine(pooled(data), p0);
     int totalIterations = refined.iterations;
-    for (int round = 0; round < kMaxAssociationRounds; ++round)
+    for (int round = 0; round < detail::kMaxAssociationRounds; ++round)
     {
         std::vector<ImageData> again(n);
         for (size_t i = 0; i < n; ++i)
         {
             if (data[i].lines.empty())
                 continue;
-            std::vector<HoughLine> refitted;
-            for (const DetectedLine& l : data[i].lines)
-            {
-                HoughLine h = detail::fitCorrectedLine(l.points, refined.model);
-                h.votes = l.line.votes;
-                refitted.push_back(h);
-            }
-            again[i].lines = detail::associate(edges[i], refined.model, refitted, params);
+            again[i].lines = detail::associate(edges[i], refined.model, detail::refittedLines(data[i].lines, refined.model), params);
         }
         dropInconsistentLines(again, refined.model);
         const std::vector<DetectedLine> all = pooled(again);
@@ -229,7 +216,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             data[i].lines = std::move(again[i].lines);
         refined = next;
         lastStart = pStart;
-        if (change <= kAssociationTolerance)
+        if (change <= detail::kAssociationTolerance)
             break;
     }
     std::vector<DetectedLine> all = pooled(data);
@@ -253,9 +240,9 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
                                         withCeres ? "Ceres" : "Newton", params.maxIterations));
     joint.timings.refine = detail::nowMs() - t;
 
-    const double maxShift = std::max(kMaxRefineShift, 3.0 * params.pStep);
+    const double maxShift = std::max(detail::kMaxRefineShift, 3.0 * params.pStep);
     joint.p = refined.p;
-    if (refined.p < kFoldMargin - 0.5 || refined.p > params.pMax + kBeyondRange || std::abs(refined.p - p0) > maxShift)
+    if (refined.p < detail::kFoldMargin - 0.5 || refined.p > params.pMax + detail::kBeyondRange || std::abs(refined.p - p0) > maxShift)
         noLinesFound("the detected edges are not straight lines under one distortion (the refinement ran away from "
                      "the Hough estimate or to the edge of the valid range of p)");
 
