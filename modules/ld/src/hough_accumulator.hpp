@@ -47,6 +47,10 @@ its own three rows, so that one p uses every core: a search that needs one p at 
 coarse-to-fine one) is not left with idle threads. Within an outer parallel loop the blocks run
 one after the other. The peaks found, hence the lines, do not depend on the split.
 
+Given a threshold, the rows are also bounded eight at a time (prepareGroup): one pass over the
+points of the eight rows' bands finds those that may vote for a cell able to reach it, and the
+rows see only those, with the same exact votes for every cell that matters.
+
 An accumulator keeps its buffers from one vote to the next: a caller scoring several p allocates
 once. Not thread-safe: one per concurrent caller. */
 class HoughAccumulator
@@ -129,7 +133,7 @@ private:
     int maxBand_ = 0;                // most points in the band of one row
     std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
     std::vector<float> sx_, sy_, sangle_;
-    std::vector<float> sradius_;     // |(sx, sy)|: how far a point's distance moves with the angle
+    std::vector<float> sradius_;     // |(sx, sy)|, for prepareGroup's bound of a point's movement
     std::vector<Worker> workers_;
     int activeWorkers_ = 0;
     std::vector<HoughPeak> peaks_;  // every worker's, for the selection
