@@ -1,6 +1,12 @@
 # Benchmarks of ld (Google Benchmark): every perf/*.cpp goes into one program, bin/ld_perf.
 # The files register benchmarks only (no main()): the program links benchmark::benchmark_main.
 # perf/run_benchmarks.sh runs it and writes the Markdown tables of doc/performance.md.
+# The default search of p against the exhaustive one on 300 or 400 rendered scenes (the
+# validation doc/performance.md quotes); needs no Google Benchmark.
+add_executable(ld_validate_search ${CMAKE_CURRENT_SOURCE_DIR}/tools/ld_validate_search.cpp)
+target_link_libraries(ld_validate_search PRIVATE ld)
+set_target_properties(ld_validate_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 find_package(benchmark QUIET)
 if(NOT benchmark_FOUND)
   message(STATUS "ld: Google Benchmark not found (install libbenchmark-dev): the benchmarks (ld_perf) are not built")

@@ -1,0 +1,132 @@
+// The default coarse-to-fine search of p against its oracle, the exhaustive search of Algorithm 1,
+// on rendered scenes: whole ones and crops (all but a third or a half of the frame flattened to
+// its median grey, which leaves a few strong lines). For each scene: the same p0 and the same lines
+// from both searches, and every score the search computed equal, bit for bit, to a vote from
+// scratch (houghScoreAtP) for p0 and a quarter of the other values. doc/performance.md quotes its
+// runs:
+//
+//   ld_validate_search small 400    # 320x240 .. 1072x712, seed 12345
+//   ld_validate_search large 300    # 1072x712 .. 1920x1080, seed 777
+//
+// One line per scene, then a summary; the exit code is 1 when any scene differs.
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ld.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+//! The scene and its edges; the crop keeps one corner (crop 1: a third of each side, 2: half).
+struct Scene
+{
+    SyntheticSceneParams params;
+    int crop = 0;
+    int corner = 0;
+};
+
+Scene drawScene(RNG& rng, int id, bool large)
+{
+    static const Size small[] = { Size(640, 480), Size(320, 240), Size(1072, 712), Size(800, 600), Size(480, 640) };
+    static const Size big[] = { Size(1072, 712), Size(1280, 720), Size(1600, 1200), Size(1920, 1080), Size(720, 1280) };
+    Scene s;
+    s.params.kind = rng.uniform(0, 3);
+    s.params.size = (large ? big : small)[rng.uniform(0, 5)];
+    s.params.p = rng.uniform(0.0, 2.9);
+    s.params.noiseSigma = rng.uniform(0.0, 3.0);
+    s.params.jpegQuality = rng.uniform(0, 2) ? 0 : rng.uniform(60, 95);
+    s.params.seed = (large ? 5000 : 1000) + id;
+    s.params.color = rng.uniform(0, 2) != 0;
+    s.crop = rng.uniform(0, 3);
+    s.corner = rng.uniform(0, 4);
+    return s;
+}
+
+Mat render(const Scene& s)
+{
+    DivisionModel truth;
+    const Mat full = renderDistortedScene(s.params, truth);
+    if (s.crop == 0)
+        return full;
+    Mat sorted;
+    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
+    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
+    const int w = s.crop == 1 ? full.cols / 3 : full.cols / 2, h = s.crop == 1 ? full.rows / 3 : full.rows / 2;
+    const Rect keep((s.corner & 1) ? full.cols - w : 0, (s.corner & 2) ? full.rows - h : 0, w, h);
+    full(keep).copyTo(image(keep));
+    return image;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc != 3 || (std::strcmp(argv[1], "small") != 0 && std::strcmp(argv[1], "large") != 0) ||
+        std::atoi(argv[2]) <= 0)
+    {
+        std::fprintf(stderr, "usage: ld_validate_search small|large COUNT\n");
+        return 2;
+    }
+    const bool large = std::strcmp(argv[1], "large") == 0;
+    const int count = std::atoi(argv[2]);
+    RNG rng(large ? 777 : 12345);
+    int differ = 0, noEdges = 0, scoredTotal = 0, compared = 0;
+    for (int id = 0; id < count; ++id)
+    {
+        const Scene scene = drawScene(rng, id, large);
+        const Mat image = render(scene);
+        std::vector<Point2f> points;
+        std::vector<float> orientations;
+        detectOrientedEdges(image, points, orientations);
+        if (points.empty())
+        {
+            std::printf("%d: no edges\n", id);
+            ++noEdges;
+            continue;
+        }
+        EstimationParams exhaustive, fast;
+        exhaustive.fastSearch = false;
+        fast.fastSearch = true;
+        const HoughResult he = houghDivisionLines(points, orientations, image.size(), exhaustive);
+        const HoughResult hf = houghDivisionLines(points, orientations, image.size(), fast);
+        bool sameLines = he.lines.size() == hf.lines.size();
+        for (size_t k = 0; sameLines && k < he.lines.size(); ++k)
+            sameLines = he.lines[k].angle == hf.lines[k].angle && he.lines[k].distance == hf.lines[k].distance &&
+                        he.lines[k].votes == hf.lines[k].votes;
+        int scored = 0;
+        bool scratchEqual = true;
+        for (size_t i = 0; i < hf.scores.size(); ++i)
+        {
+            if (std::isnan(hf.scores[i]))
+                continue;
+            ++scored;
+            if ((int)(i % 4) != id % 4 && std::abs(he.pValues[i] - he.p0) > 1e-9)
+                continue;
+            std::vector<HoughLine> lines;
+            const double s = houghScoreAtP(points, orientations, image.size(), he.pValues[i], exhaustive, lines);
+            scratchEqual = scratchEqual && s == hf.scores[i] && s == he.scores[i];
+            ++compared;
+        }
+        scoredTotal += scored;
+        const bool ok = he.p0 == hf.p0 && sameLines && scratchEqual;
+        differ += !ok;
+        std::printf("%d: kind %d %dx%d p %.3f crop %d, %zu edge points: p0 %.1f (exhaustive %.1f), %s lines, %d of "
+                    "%zu scored, scores %s%s\n",
+                    id, scene.params.kind, scene.params.size.width, scene.params.size.height, scene.params.p,
+                    scene.crop, points.size(), hf.p0, he.p0, sameLines ? "same" : "DIFFERENT", scored,
+                    hf.scores.size(), scratchEqual ? "equal to votes from scratch" : "DIFFER from votes from scratch",
+                    ok ? "" : "  <-- differs");
+        std::fflush(stdout);
+    }
+    const int scenes = count - noEdges;
+    std::printf("%d scenes (%d without edges skipped): %d differ from the exhaustive search; %.1f values of p "
+                "scored on average; %d scores compared with votes from scratch\n",
+                scenes, noEdges, differ, scenes > 0 ? (double)scoredTotal / scenes : 0.0, compared);
+    return differ ? 1 : 0;
+}
