@@ -14,7 +14,7 @@ endif()
 set(LD_CLI_DIR ${CMAKE_CURRENT_LIST_DIR}/cli)
 set(W ${CMAKE_CURRENT_BINARY_DIR}/cli)
 set(IN ${W}/in)
-file(MAKE_DIRECTORY ${W}/in ${W}/out ${W}/demo ${W}/video ${W}/empty_folder)
+file(MAKE_DIRECTORY ${W}/in ${W}/out ${W}/demo ${W}/demo_default ${W}/demo_exhaustive ${W}/video ${W}/empty_folder)
 
 add_executable(ld_cli_images ${LD_CLI_DIR}/make_images.cpp)
 target_link_libraries(ld_cli_images PRIVATE ld opencv_imgcodecs)
@@ -48,6 +48,14 @@ ld_cli_test(demo ARGS --cwd ${W}/demo --json -
   --exists ${W}/demo/demo_distorted.png --exists ${W}/demo/demo_corrected.png --exists ${W}/demo/lines.png
   --exists ${W}/demo/score.png --exists ${W}/demo/edges.png --stderr "demo: wrote demo_corrected.png"
   -- ${CORRECT} --demo --json - --lines lines.png --score-plot score.png --edges edges.png)
+# The demo's facade has over 25000 edge points: the default search scores part of the grid (null
+# scores in the JSON) and finds the p0 of the exhaustive search, which scores all of it.
+ld_cli_test(demo_default_search ARGS --cwd ${W}/demo_default --json -
+  --expect "8 <= sum(s['score'] is not None for s in d['hough_scores']) < 31 and d['p0'] == 1.2"
+  -- ${CORRECT} --demo -o default_search.png --json -)
+ld_cli_test(demo_exhaustive_search ARGS --cwd ${W}/demo_exhaustive --json -
+  --expect "all(s['score'] is not None for s in d['hough_scores']) and len(d['hough_scores']) == 31 and d['p0'] == 1.2"
+  -- ${CORRECT} --demo -o exhaustive_search.png --json - --exhaustive-search)
 
 # ---- one image: JSON keys (DESIGN.md's contract), numbers as numbers, the outputs -------------
 set(keys "{'image','width','height','model','p0','error0','error','num_lines','num_points','timings_ms'} <= set(d)")
