@@ -137,8 +137,8 @@ first and adding them in a second loop measured 7% slower than this. */
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-slp-vectorize")))
 #endif
-void HoughAccumulator::voteRange(int begin, int end, float c, float s, float beta, float* plane, int& loOut,
-                                 int& hiOut) const
+void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, float c,
+                                 float s, float beta, float* plane, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
     const float maxAngle = (float)g_.maxAngle + 1e-6f;
@@ -146,9 +146,6 @@ void HoughAccumulator::voteRange(int begin, int end, float c, float s, float bet
     const float invStep = (float)(1.0 / g_.distanceStep);
     const float step = (float)g_.distanceStep;
     const float offset = (float)halfCells_;
-    const float* sx = sx_.data();
-    const float* sy = sy_.data();
-    const float* sa = sangle_.data();
     int k = begin;
 #if CV_SIMD128
     const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vbeta = v_setall_f32(beta);
@@ -502,24 +499,37 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
         ++nruns;
         db += len;
     }
-    // A 16-bit count cannot overflow with fewer points than 65536 in the band.
-    if (w.threshold <= 0.f || bandPoints > 65535)
+    if (w.threshold <= 0.f)
     {
         for (int r = 0; r < nruns; ++r)
-            voteRange(runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
+            voteRange(sx_.data(), sy_.data(), sangle_.data(), runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
         return;
     }
     const int first = row - row % kGroupRows;
     if (w.groupFirst != first)
         prepareGroup(w, first);
-    if (!w.grouped)
+    const float *px = sx_.data(), *py = sy_.data(), *pa = sangle_.data();
+    if (w.grouped)
+    {   // the row's band is local bins row - first ... row - first + 2 band of the group: one run
+        px = w.gx.data();
+        py = w.gy.data();
+        pa = w.gangle.data();
+        runs[0][0] = w.gBinStart[row - first];
+        runs[0][1] = w.gBinStart[row - first + 2 * band + 1];
+        nruns = 1;
+        bandPoints = runs[0][1] - runs[0][0];
+    }
+    // The bounded vote counts points per cell in 16 bits, which 65536 points in the band could
+    // overflow (a million edge points at 24 MP put that many in the rows near 0 and 90 degrees
+    // before the group keeps its share); beyond that every point of the band votes, which is exact
+    // too for the cells that matter (a group keeps all the points that vote for them).
+    if (bandPoints > 65535)
     {
-        boundedVote(w, sx_.data(), sy_.data(), sangle_.data(), runs, nruns, row, plane, lo, hi);
+        for (int r = 0; r < nruns; ++r)
+            voteRange(px, py, pa, runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
         return;
     }
-    // The row's band is local bins row - first ... row - first + 2 band of the group: one run.
-    const int local[1][2] = { { w.gBinStart[row - first], w.gBinStart[row - first + 2 * band + 1] } };
-    boundedVote(w, w.gx.data(), w.gy.data(), w.gangle.data(), local, 1, row, plane, lo, hi);
+    boundedVote(w, px, py, pa, runs, nruns, row, plane, lo, hi);
 }
 
 /* Rows first ... first + kGroupRows - 1 bounded together, which spares most points of their bands
@@ -561,8 +571,6 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
         ++nruns;
         j += len;
     }
-    if (total > 65535)
-        return;
     const int mid = (first + last) / 2;
     const float c = g_.cosTable[mid], s = g_.sinTable[mid];
     const float invStep = (float)(1.0 / g_.distanceStep);
@@ -573,7 +581,8 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
     const double h = std::max(mid - first, last - mid) * g_.angleStep;
     const float along = (float)(h / g_.distanceStep * (1.0 + 1e-6));
     const float curve = (float)(h * h / 2.0 / g_.distanceStep * (1.0 + 1e-6));
-    const double margin = std::max(1e-3, 1.2e-7 * total);
+    // The float sum of a cell in one row has at most as many terms as that row's band has points.
+    const double margin = std::max(1e-3, 1.2e-7 * std::min(total, maxBand_));
     const float level = (float)((w.threshold - 1e-3) / (1.0 + margin));
     const int topCell = stride_ - 1;
     if (w.gLo.size() < (size_t)total + 4)

@@ -105,7 +105,8 @@ private:
     void voteBlock(Worker& w, int firstRow, int endRow) const;
     void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
     void prepareGroup(Worker& w, int firstRow) const;
-    void voteRange(int begin, int end, float c, float s, float beta, float* plane, int& lo, int& hi) const;
+    void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, float c, float s,
+                   float beta, float* plane, int& lo, int& hi) const;
     int locateRange(Worker& w, const float* sx, const float* sy, const float* sa, int begin, int end, float c,
                     float s, float beta, int m, int& lo, int& hi) const;
     void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
