@@ -44,7 +44,6 @@ float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
     sx_.resize(n + kPad);
     sy_.resize(n + kPad);
     sangle_.resize(n + kPad);
-    sradius_.resize(n + kPad);
     const int stripes = (int)std::max<size_t>(1, std::min<size_t>((size_t)getNumThreads(), n / 16384));
     stripeCounts_.assign((size_t)stripes * rows, 0);
     std::vector<float> maxR2(stripes, 0.f);
@@ -114,13 +113,12 @@ float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
                 sx_[k] = corrected_.x[i];
                 sy_[k] = corrected_.y[i];
                 sangle_[k] = corrected_.angle[i];
-                sradius_[k] = std::sqrt(sx_[k] * sx_[k] + sy_[k] * sy_[k]);
             }
         }
     }, (double)stripes);
     for (size_t k = n; k < n + kPad; ++k)
     {
-        sx_[k] = sy_[k] = sradius_[k] = 0.f;
+        sx_[k] = sy_[k] = 0.f;
         sangle_[k] = 1e6f;
     }
     return std::sqrt(*std::max_element(maxR2.begin(), maxR2.end()));
@@ -576,11 +574,12 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
     const float invStep = (float)(1.0 / g_.distanceStep);
     const float offset = (float)halfCells_;
     /* Over the group's rows, within h of the middle row's angle, d' = -t (t the coordinate along
-    the line, |t'| <= radius), so |d - d(mid)| <= |t(mid)| h + radius h^2 / 2, in cells; with a
-    margin for the rounding of the float positions (relative 1e-6, and 0.05 of a cell). */
+    the line, |t'| <= radius), so |d - d(mid)| <= |t(mid)| h + radius h^2 / 2, in cells; with the
+    plane's half width for the radius (a few tenths of a cell at most) and a margin for the
+    rounding of the float positions (relative 1e-6, and 0.05 of a cell). */
     const double h = std::max(mid - first, last - mid) * g_.angleStep;
     const float along = (float)(h / g_.distanceStep * (1.0 + 1e-6));
-    const float curve = (float)(h * h / 2.0 / g_.distanceStep * (1.0 + 1e-6));
+    const float slack = (float)(halfCells_ * h * h / 2.0 * (1.0 + 1e-6) + 0.05);
     // The float sum of a cell in one row has at most as many terms as that row's band has points.
     const double margin = std::max(1e-3, 1.2e-7 * std::min(total, maxBand_));
     const float level = (float)((w.threshold - 1e-3) / (1.0 + margin));
@@ -599,7 +598,6 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
     int* gHi = w.gHi.data();
     const float* sx = sx_.data();
     const float* sy = sy_.data();
-    const float* sr = sradius_.data();
     int minLo = topCell, maxHi = 0;
     int u = 0;
     for (int r = 0; r < nruns; ++r)
@@ -608,15 +606,15 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
         int k = binStart_[runs[r][0]];
 #if CV_SIMD128
         const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vinv = v_setall_f32(invStep);
-        const v_float32x4 voffset = v_setall_f32(offset), valong = v_setall_f32(along), vcurve = v_setall_f32(curve);
-        const v_float32x4 vmargin = v_setall_f32(0.05f), zero = v_setzero_f32();
+        const v_float32x4 voffset = v_setall_f32(offset), valong = v_setall_f32(along);
+        const v_float32x4 vslack = v_setall_f32(slack), zero = v_setzero_f32();
         const v_int32x4 two = v_setall_s32(2), vzero = v_setzero_s32(), vtop = v_setall_s32(topCell - 1);
         v_int32x4 vmin = v_setall_s32(minLo), vmax = v_setall_s32(maxHi);
         for (; k + 4 <= end; k += 4, u += 4)
         {
             const v_float32x4 x = v_load(sx + k), y = v_load(sy + k);
             const v_float32x4 pos = (zero - (vc * x + vs * y)) * vinv + voffset;
-            const v_float32x4 reach = v_abs(vc * y - vs * x) * valong + v_load(sr + k) * vcurve + vmargin;
+            const v_float32x4 reach = v_abs(vc * y - vs * x) * valong + vslack;
             const v_int32x4 lo = v_max(v_floor(pos - reach) - two, vzero);
             const v_int32x4 hi = v_min(v_floor(pos + reach) + two, vtop);
             v_store(gLo + u, lo);
@@ -630,7 +628,7 @@ void HoughAccumulator::prepareGroup(Worker& w, int first) const
         for (; k < end; ++k, ++u)
         {
             const float pos = -(c * sx[k] + s * sy[k]) * invStep + offset;
-            const float reach = std::abs(c * sy[k] - s * sx[k]) * along + sr[k] * curve + 0.05f;
+            const float reach = std::abs(c * sy[k] - s * sx[k]) * along + slack;
             gLo[u] = std::max(0, (int)std::floor(pos - reach) - 2);
             gHi[u] = std::min(topCell - 1, (int)std::floor(pos + reach) + 2);
             minLo = std::min(minLo, gLo[u]);

@@ -134,7 +134,6 @@ private:
     int maxBand_ = 0;                // most points in the band of one row
     std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
     std::vector<float> sx_, sy_, sangle_;
-    std::vector<float> sradius_;     // |(sx, sy)|, for prepareGroup's bound of a point's movement
     std::vector<Worker> workers_;
     int activeWorkers_ = 0;
     std::vector<HoughPeak> peaks_;  // every worker's, for the selection
