@@ -1,6 +1,8 @@
 // Voting plane of the improved Hough transform (Algorithm 1 of the paper) for one value of p.
 #include "hough_accumulator.hpp"
 
+#include <type_traits>
+
 namespace cv {
 namespace ld {
 namespace detail {
@@ -238,8 +240,9 @@ void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* 
 /* Stage A of the bounded vote: the cell and position within it of every point of the band (as
 voteRange computes them), stored in point order, and the count of points per nearest cell. A
 lane outside the band stores deadCell() and adds 0 to its count. */
-int HoughAccumulator::locateRange(Worker& w, const float* sx, const float* sy, const float* sa, int begin, int end,
-                                  float c, float s, float beta, int m, int& loOut, int& hiOut) const
+template <typename Count>
+int HoughAccumulator::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
+                                  int begin, int end, float c, float s, float beta, int m, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
     const float maxAngle = (float)g_.maxAngle + 1e-6f;
@@ -248,7 +251,6 @@ int HoughAccumulator::locateRange(Worker& w, const float* sx, const float* sy, c
     const float offset = (float)halfCells_;
     int* pd = w.pairCell.data();
     float* pf = w.pairFrac.data();
-    ushort* counts = w.counts.data();
     const int dead = deadCell();
     int k = begin;
 #if CV_SIMD128
@@ -321,9 +323,9 @@ Algorithm 1 at the worst position in the cell), so the counts bound every cell's
 threshold is lowered by the rounding the float sums of the exact votes can accumulate (relative
 1.2e-7 per term, at most `pairs` terms) and by 1e-3. hot[d] says that one of d - 2 ... d + 2 may
 reach it: the points of nearest cell d must then vote exactly. The counts are cleared. */
-void HoughAccumulator::markHot(Worker& w, int lo, int hi, int pairs) const
+template <typename Count>
+void HoughAccumulator::markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const
 {
-    ushort* counts = w.counts.data();
     uchar* reach = w.reach.data();
     uchar* hot = w.hot.data();
     const float s = (float)g_.distanceStep;
@@ -334,6 +336,9 @@ void HoughAccumulator::markHot(Worker& w, int lo, int hi, int pairs) const
     // bound reads the counts at c - 2 .. c + 2, zero outside the nearest cells lo + 2 .. hi - 2.
     int c = lo;
 #if CV_SIMD128
+    // 32-bit counts (bands of more than 65535 points, a minority of rows) take the scalar loop.
+    if constexpr (std::is_same<Count, ushort>::value)
+    {
     // The default distance step of 1 px makes 6 U(c) an integer, 6 (n(c) + n(c-1)) +
     // 3 (n(c+1) + n(c-2)) + 2 n(c+2), summed eight cells at a time in 16 bits. The sums saturate,
     // so a level of 65535 / 6 or more takes the float path below.
@@ -372,6 +377,7 @@ void HoughAccumulator::markHot(Worker& w, int lo, int hi, int pairs) const
     };
     for (; c + 16 <= hi + 1; c += 16)
         v_store(reach + c, v_pack_b(reach4(c), reach4(c + 4), reach4(c + 8), reach4(c + 12)));
+    }
 #endif
     for (; c <= hi; ++c)
         reach[c] = (float)(counts[c] + counts[c - 1]) + b1 * (float)(counts[c + 1] + counts[c - 2]) +
@@ -385,7 +391,7 @@ void HoughAccumulator::markHot(Worker& w, int lo, int hi, int pairs) const
 #endif
     for (; d <= hi - 2; ++d)
         hot[d] = reach[d - 2] | reach[d - 1] | reach[d] | reach[d + 1] | reach[d + 2];
-    std::fill(counts + lo + 2, counts + hi - 1, (ushort)0);
+    std::fill(counts + lo + 2, counts + hi - 1, (Count)0);
     counts[deadCell()] = 0;
 }
 
@@ -459,12 +465,28 @@ void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, 
 {
     const float c = g_.cosTable[row], s = g_.sinTable[row];
     const float beta = (float)(row * g_.angleStep);
-    int pairs = 0;
+    int bandPoints = 0;
     for (int r = 0; r < nruns; ++r)
-        pairs = locateRange(w, sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
-    if (hi < lo)
-        return;
-    markHot(w, lo, hi, pairs);
+        bandPoints += runs[r][1] - runs[r][0];
+    // 16-bit counts keep a row's working set in L1 and let markHot sum them eight at a time; a
+    // band of more than 65535 points could overflow them and counts in 32 bits.
+    int pairs = 0;
+    if (bandPoints <= 65535)
+    {
+        for (int r = 0; r < nruns; ++r)
+            pairs = locateRange(w, w.counts.data(), sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+        if (hi < lo)
+            return;
+        markHot(w, w.counts.data(), lo, hi, pairs);
+    }
+    else
+    {
+        for (int r = 0; r < nruns; ++r)
+            pairs = locateRange(w, w.counts32.data(), sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+        if (hi < lo)
+            return;
+        markHot(w, w.counts32.data(), lo, hi, pairs);
+    }
     voteHot(w, pairs, plane);
 }
 
@@ -484,7 +506,7 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
     // Two runs at most: validate() keeps the band (2 max-angle / angle-step + 5 bins at most)
     // under the 180 / angle-step rows, so it wraps at most once.
     int runs[8][2];
-    int nruns = 0, bandPoints = 0;
+    int nruns = 0;
     for (int db = -band; db <= band && nruns < 8;)
     {
         int b = (row + db) % rows;
@@ -493,7 +515,6 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
         const int len = std::min(band - db + 1, rows - b);
         runs[nruns][0] = binStart_[b];
         runs[nruns][1] = binStart_[b + len];
-        bandPoints += runs[nruns][1] - runs[nruns][0];
         ++nruns;
         db += len;
     }
@@ -515,17 +536,6 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
         runs[0][0] = w.gBinStart[row - first];
         runs[0][1] = w.gBinStart[row - first + 2 * band + 1];
         nruns = 1;
-        bandPoints = runs[0][1] - runs[0][0];
-    }
-    // The bounded vote counts points per cell in 16 bits, which 65536 points in the band could
-    // overflow (a million edge points at 24 MP put that many in the rows near 0 and 90 degrees
-    // before the group keeps its share); beyond that every point of the band votes, which is exact
-    // too for the cells that matter (a group keeps all the points that vote for them).
-    if (bandPoints > 65535)
-    {
-        for (int r = 0; r < nruns; ++r)
-            voteRange(px, py, pa, runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
-        return;
     }
     boundedVote(w, px, py, pa, runs, nruns, row, plane, lo, hi);
 }
@@ -829,6 +839,7 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
     if (w.counts.size() < (size_t)stride_)
     {
         w.counts.resize(stride_, 0);
+        w.counts32.resize(stride_, 0);
         w.reach.resize(stride_, 0);
         w.hot.resize(stride_, 0);
     }

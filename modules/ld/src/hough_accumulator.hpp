@@ -86,6 +86,7 @@ private:
         float threshold = 0.f;          // weakest peak still collected
         bool pruned = false;            // some peak was dropped or not collected
         std::vector<ushort> counts;         // per cell: points whose nearest cell it is
+        std::vector<int> counts32;          // the same for bands of more than 65535 points
         std::vector<uchar> reach;           // per cell: its bound reaches the threshold
         std::vector<uchar> hot;             // per cell: a cell within 2 may reach the threshold
         std::vector<int> pairCell;          // per point of the band: its cell, or deadCell()
@@ -107,11 +108,13 @@ private:
     void prepareGroup(Worker& w, int firstRow) const;
     void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, float c, float s,
                    float beta, float* plane, int& lo, int& hi) const;
-    int locateRange(Worker& w, const float* sx, const float* sy, const float* sa, int begin, int end, float c,
-                    float s, float beta, int m, int& lo, int& hi) const;
+    template <typename Count>
+    int locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa, int begin, int end,
+                    float c, float s, float beta, int m, int& lo, int& hi) const;
     void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
                      int row, float* plane, int& lo, int& hi) const;
-    void markHot(Worker& w, int lo, int hi, int pairs) const;
+    template <typename Count>
+    void markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const;
     void voteHot(Worker& w, int pairs, float* plane) const;
     //! A cell in the padding of a row, never hot: where the lanes of points outside the band go.
     int deadCell() const { return cells_ + 2; }
