@@ -12,6 +12,79 @@ namespace {
 const size_t kPad = 8;
 //! Rows bounded together by prepareGroup.
 const int kGroupRows = 8;
+} // namespace
+
+/* What voteRange and locateRange share: which sorted points lie in the band of the row of angle
+beta, and where they fall along the row, in cells. Both take them from here, so that the bounded
+vote locates exactly the points and positions the full vote votes. */
+struct HoughAccumulator::RowBand
+{
+    float c, s, beta;
+    float maxAngle;   // with a margin of 1e-6 for the rounding of the angles
+    float invStep, offset;
+    bool wraps;       // the band reaches an end of [0, pi), where angle differences wrap
+
+    bool contains(float angle) const
+    {
+        const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
+        float diff = angle - beta;
+        if (diff > halfPi) diff -= pi;
+        if (diff < -halfPi) diff += pi;
+        return std::abs(diff) <= maxAngle;
+    }
+    // Line cos(beta) x + sin(beta) y + d = 0 through the point: d = -(c x + s y).
+    float cellPos(float x, float y) const { return -(c * x + s * y) * invStep + offset; }
+};
+
+#if CV_SIMD128
+//! RowBand four points at a time, with the same float operations.
+struct HoughAccumulator::RowBandLanes
+{
+    explicit RowBandLanes(const RowBand& b)
+        : vc(v_setall_f32(b.c)), vs(v_setall_f32(b.s)), vbeta(v_setall_f32(b.beta)),
+          vmaxAngle(v_setall_f32(b.maxAngle)), vhalfPi(v_setall_f32((float)(CV_PI / 2))),
+          vpi(v_setall_f32((float)CV_PI)), vinvStep(v_setall_f32(b.invStep)), voffset(v_setall_f32(b.offset)),
+          zero(v_setzero_f32()), lane(0, 1, 2, 3), wraps(b.wraps)
+    {
+    }
+    //! All-ones lanes for the points k ... k + 3 (below end) in the band.
+    v_float32x4 inside(const float* sa, int k, int end) const
+    {
+        v_float32x4 diff = v_load(sa + k) - vbeta;
+        // Away from the ends of [0, pi) no angle difference of the band exceeds pi/2, and the
+        // wrapping of the scalar path is the identity: skipped, the result is the same.
+        if (wraps)
+        {
+            diff = v_select(diff > vhalfPi, diff - vpi, diff);
+            diff = v_select(diff < zero - vhalfPi, diff + vpi, diff);
+        }
+        v_float32x4 in = v_abs(diff) <= vmaxAngle;
+        if (k + 4 > end)
+            in = in & v_reinterpret_as_f32(v_setall_s32(end - k) > lane);
+        return in;
+    }
+    v_float32x4 cellPos(const float* sx, const float* sy, int k) const
+    {
+        return (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+    }
+    v_float32x4 vc, vs, vbeta, vmaxAngle, vhalfPi, vpi, vinvStep, voffset, zero;
+    v_int32x4 lane;
+    bool wraps;
+};
+#endif
+
+HoughAccumulator::RowBand HoughAccumulator::rowBand(int row) const
+{
+    RowBand b;
+    b.c = g_.cosTable[row];
+    b.s = g_.sinTable[row];
+    b.beta = (float)(row * g_.angleStep);
+    b.maxAngle = (float)g_.maxAngle + 1e-6f;
+    b.invStep = (float)(1.0 / g_.distanceStep);
+    b.offset = (float)halfCells_;
+    b.wraps = b.beta - (float)((g_.bandBins + 1) * g_.angleStep) < 0.f ||
+              b.beta + (float)((g_.bandBins + 1) * g_.angleStep) > (float)CV_PI;
+    return b;
 }
 
 HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double maxAngleDeg)
@@ -137,44 +210,25 @@ first and adding them in a second loop measured 7% slower than this. */
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-slp-vectorize")))
 #endif
-void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, float c,
-                                 float s, float beta, float* plane, int& loOut, int& hiOut) const
+void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
+                                 const RowBand& band, float* plane, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
-    const float maxAngle = (float)g_.maxAngle + 1e-6f;
-    const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
-    const float invStep = (float)(1.0 / g_.distanceStep);
     const float step = (float)g_.distanceStep;
-    const float offset = (float)halfCells_;
     int k = begin;
 #if CV_SIMD128
-    const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vbeta = v_setall_f32(beta);
-    const v_float32x4 vmaxAngle = v_setall_f32(maxAngle), vhalfPi = v_setall_f32(halfPi), vpi = v_setall_f32(pi);
-    const v_float32x4 vinvStep = v_setall_f32(invStep), vstep = v_setall_f32(step), voffset = v_setall_f32(offset);
-    const v_float32x4 one = v_setall_f32(1.f), two = v_setall_f32(2.f), zero = v_setzero_f32();
-    const v_int32x4 lane(0, 1, 2, 3);
+    const RowBandLanes lanes(band);
+    const v_float32x4 vstep = v_setall_f32(step), one = v_setall_f32(1.f), two = v_setall_f32(2.f);
     alignas(16) int d0s[4];
     alignas(16) float w[5][4];
     v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
-    // Away from the ends of [0, pi) no angle difference of the band exceeds pi/2, and the
-    // wrapping of the scalar path is the identity: skipped, the result is the same.
-    const bool wraps = beta - (float)((g_.bandBins + 1) * g_.angleStep) < 0.f ||
-                       beta + (float)((g_.bandBins + 1) * g_.angleStep) > pi;
     for (; k < end; k += 4)
     {
-        v_float32x4 diff = v_load(sa + k) - vbeta;
-        if (wraps)
-        {
-            diff = v_select(diff > vhalfPi, diff - vpi, diff);
-            diff = v_select(diff < zero - vhalfPi, diff + vpi, diff);
-        }
-        v_float32x4 inside = v_abs(diff) <= vmaxAngle;
-        if (k + 4 > end)
-            inside = inside & v_reinterpret_as_f32(v_setall_s32(end - k) > lane);
+        const v_float32x4 inside = lanes.inside(sa, k, end);
         int bits = v_signmask(inside);
         if (!bits)
             continue;
-        const v_float32x4 cellPos = (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+        const v_float32x4 cellPos = lanes.cellPos(sx, sy, k);
         const v_int32x4 d0 = v_floor(cellPos);
         const v_float32x4 frac = cellPos - v_cvt_f32(d0);
         const v_int32x4 in = v_reinterpret_as_s32(inside);
@@ -213,13 +267,9 @@ void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* 
 #endif
     for (; k < end; ++k)
     {
-        float diff = sa[k] - beta;
-        if (diff > halfPi) diff -= pi;
-        if (diff < -halfPi) diff += pi;
-        if (std::abs(diff) > maxAngle)
+        if (!band.contains(sa[k]))
             continue;
-        // Line cos(beta) x + sin(beta) y + d = 0 through the point: d = -(c x + s y).
-        const float cellPos = -(c * sx[k] + s * sy[k]) * invStep + offset;
+        const float cellPos = band.cellPos(sx[k], sy[k]);
         const int d0 = (int)std::floor(cellPos);
         const float frac = cellPos - d0;
         // Algorithm 1 votes for the cells floor(d) - 2 ... floor(d) + 2 with weight
@@ -242,40 +292,23 @@ voteRange computes them), stored in point order, and the count of points per nea
 lane outside the band stores deadCell() and adds 0 to its count. */
 template <typename Count>
 int HoughAccumulator::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
-                                  int begin, int end, float c, float s, float beta, int m, int& loOut, int& hiOut) const
+                                  int begin, int end, const RowBand& band, int m, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
-    const float maxAngle = (float)g_.maxAngle + 1e-6f;
-    const float halfPi = (float)(CV_PI / 2), pi = (float)CV_PI;
-    const float invStep = (float)(1.0 / g_.distanceStep);
-    const float offset = (float)halfCells_;
     int* pd = w.pairCell.data();
     float* pf = w.pairFrac.data();
     const int dead = deadCell();
     int k = begin;
 #if CV_SIMD128
-    const v_float32x4 vc = v_setall_f32(c), vs = v_setall_f32(s), vbeta = v_setall_f32(beta);
-    const v_float32x4 vmaxAngle = v_setall_f32(maxAngle), vhalfPi = v_setall_f32(halfPi), vpi = v_setall_f32(pi);
-    const v_float32x4 vinvStep = v_setall_f32(invStep), voffset = v_setall_f32(offset);
-    const v_float32x4 zero = v_setzero_f32();
-    const v_int32x4 lane(0, 1, 2, 3), vdead = v_setall_s32(dead);
+    const RowBandLanes lanes(band);
+    const v_int32x4 vdead = v_setall_s32(dead);
     v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
-    const bool wraps = beta - (float)((g_.bandBins + 1) * g_.angleStep) < 0.f ||
-                       beta + (float)((g_.bandBins + 1) * g_.angleStep) > pi;
     for (; k < end; k += 4)
     {
-        v_float32x4 diff = v_load(sa + k) - vbeta;
-        if (wraps)
-        {
-            diff = v_select(diff > vhalfPi, diff - vpi, diff);
-            diff = v_select(diff < zero - vhalfPi, diff + vpi, diff);
-        }
-        v_float32x4 inside = v_abs(diff) <= vmaxAngle;
-        if (k + 4 > end)
-            inside = inside & v_reinterpret_as_f32(v_setall_s32(end - k) > lane);
+        const v_float32x4 inside = lanes.inside(sa, k, end);
         if (!v_check_any(inside))
             continue;
-        const v_float32x4 cellPos = (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+        const v_float32x4 cellPos = lanes.cellPos(sx, sy, k);
         const v_int32x4 d0 = v_floor(cellPos);
         const v_int32x4 in = v_reinterpret_as_s32(inside);
         vlo = v_min(vlo, v_select(in, d0, vlo));
@@ -298,12 +331,9 @@ int HoughAccumulator::locateRange(Worker& w, Count* counts, const float* sx, con
 #endif
     for (; k < end; ++k)
     {
-        float diff = sa[k] - beta;
-        if (diff > halfPi) diff -= pi;
-        if (diff < -halfPi) diff += pi;
-        if (std::abs(diff) > maxAngle)
+        if (!band.contains(sa[k]))
             continue;
-        const float cellPos = -(c * sx[k] + s * sy[k]) * invStep + offset;
+        const float cellPos = band.cellPos(sx[k], sy[k]);
         const int d0 = (int)std::floor(cellPos);
         pd[m] = d0;
         pf[m] = cellPos - d0;
@@ -461,10 +491,9 @@ void HoughAccumulator::voteHot(Worker& w, int pairs, float* plane) const
 order Algorithm 1 meets them): locate them, mark the cells that may reach the threshold, vote
 exactly for those. */
 void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, const float* sa,
-                                   const int (*runs)[2], int nruns, int row, float* plane, int& lo, int& hi) const
+                                   const int (*runs)[2], int nruns, const RowBand& band, float* plane, int& lo,
+                                   int& hi) const
 {
-    const float c = g_.cosTable[row], s = g_.sinTable[row];
-    const float beta = (float)(row * g_.angleStep);
     int bandPoints = 0;
     for (int r = 0; r < nruns; ++r)
         bandPoints += runs[r][1] - runs[r][0];
@@ -474,7 +503,7 @@ void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, 
     if (bandPoints <= 65535)
     {
         for (int r = 0; r < nruns; ++r)
-            pairs = locateRange(w, w.counts.data(), sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+            pairs = locateRange(w, w.counts.data(), sx, sy, sa, runs[r][0], runs[r][1], band, pairs, lo, hi);
         if (hi < lo)
             return;
         markHot(w, w.counts.data(), lo, hi, pairs);
@@ -482,7 +511,7 @@ void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, 
     else
     {
         for (int r = 0; r < nruns; ++r)
-            pairs = locateRange(w, w.counts32.data(), sx, sy, sa, runs[r][0], runs[r][1], c, s, beta, pairs, lo, hi);
+            pairs = locateRange(w, w.counts32.data(), sx, sy, sa, runs[r][0], runs[r][1], band, pairs, lo, hi);
         if (hi < lo)
             return;
         markHot(w, w.counts32.data(), lo, hi, pairs);
@@ -498,8 +527,7 @@ of a row vote exactly. The rows of a group (prepareGroup) see only the points of
 that may vote for a cell able to reach the threshold in one of the group's rows. */
 void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const
 {
-    const float c = g_.cosTable[row], s = g_.sinTable[row];
-    const float beta = (float)(row * g_.angleStep);
+    const RowBand rb = rowBand(row);
     // The bins row - bandBins ... row + bandBins in that order, wrapped: at most three runs of
     // consecutive bins, each a contiguous range of the sorted points.
     const int rows = g_.rows, band = g_.bandBins;
@@ -521,7 +549,7 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
     if (w.threshold <= 0.f)
     {
         for (int r = 0; r < nruns; ++r)
-            voteRange(sx_.data(), sy_.data(), sangle_.data(), runs[r][0], runs[r][1], c, s, beta, plane, lo, hi);
+            voteRange(sx_.data(), sy_.data(), sangle_.data(), runs[r][0], runs[r][1], rb, plane, lo, hi);
         return;
     }
     const int first = row - row % kGroupRows;
@@ -537,7 +565,7 @@ void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& h
         runs[0][1] = w.gBinStart[row - first + 2 * band + 1];
         nruns = 1;
     }
-    boundedVote(w, px, py, pa, runs, nruns, row, plane, lo, hi);
+    boundedVote(w, px, py, pa, runs, nruns, rb, plane, lo, hi);
 }
 
 /* Rows first ... first + kGroupRows - 1 bounded together, which spares most points of their bands

@@ -106,13 +106,16 @@ private:
     void voteBlock(Worker& w, int firstRow, int endRow) const;
     void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
     void prepareGroup(Worker& w, int firstRow) const;
-    void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, float c, float s,
-                   float beta, float* plane, int& lo, int& hi) const;
+    struct RowBand;       // the band of one row: which points, where along the row
+    struct RowBandLanes;  // the same four points at a time
+    RowBand rowBand(int row) const;
+    void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
+                   float* plane, int& lo, int& hi) const;
     template <typename Count>
     int locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa, int begin, int end,
-                    float c, float s, float beta, int m, int& lo, int& hi) const;
+                    const RowBand& band, int m, int& lo, int& hi) const;
     void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
-                     int row, float* plane, int& lo, int& hi) const;
+                     const RowBand& band, float* plane, int& lo, int& hi) const;
     template <typename Count>
     void markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const;
     void voteHot(Worker& w, int pairs, float* plane) const;
