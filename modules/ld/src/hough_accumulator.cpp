@@ -577,10 +577,10 @@ whose interval touches a cell whose bound reaches the threshold can vote for a c
 it, or have a nearest cell within 2 of one (the points voteHot votes), and only those are kept for
 the rows of the group, in the order of the sorted arrays: each row then votes exactly the
 additions, in the same order, that it votes from all the points, and the plane is the same bit
-for bit (FastSearch tests compare with votes from scratch). Measured: building.png keeps 40 to
-60 % of the points of a group's bands, the cell loops of markHot and collectPeaks shrink with the
-rows' ranges (a fifth of the time before, 2 % after), and the Hough stage takes 58 ms instead of
-91 ms; 24 MP 1.48 s instead of 2.30 s. Groups of 4 rows bound more tightly but cost more passes
+for bit (FastSearch tests compare with votes from scratch). Measured: building.png keeps about
+60 % of the points of a group's bands at the earlier hints (0.45 and 0.3 of the N-th line), the
+cell loops of markHot and collectPeaks shrink with the rows' ranges (a fifth of the Hough time
+before, about 5 % after), and the Hough stage takes 58 ms instead of 91 ms; 24 MP 1.48 s instead of 2.30 s. Groups of 4 rows bound more tightly but cost more passes
 (building.png: 86 ms), 16 rows loosely (1920x1080: no faster than 8). */
 void HoughAccumulator::prepareGroup(Worker& w, int first) const
 {
