@@ -50,25 +50,6 @@ inline CenteredEdges centerEdges(const std::vector<Point2f>& points, const std::
     return e;
 }
 
-/** Corrected normal orientation, folded into [0, pi), of the edge at centred position (ux, uy)
-with unit normal (nx, ny), under the division model (k1, k2).
-
-A radial map x -> c + g(r)(x - c) has Jacobian g I + (g'/r) u u^T (u = x - c), so the tangent t
-of an edge becomes t + mu u with mu = (g' / (r g)) (u . t) = -(2 k1 + 4 k2 r^2) g (u . t); the
-corrected normal is that tangent turned by -90 degrees. This is the paper's Update_orientation. */
-inline float correctedOrientation(float ux, float uy, float nx, float ny, float r2, float g, float fk1, float fk2)
-{
-    const float pi = (float)CV_PI;
-    const float ut = -ux * ny + uy * nx; // u . t with t = (-ny, nx)
-    const float mu = -(2.f * fk1 + 4.f * fk2 * r2) * g * ut;
-    float a = std::atan2(ny - mu * ux, nx + mu * uy);
-    if (a < 0.f)
-        a += pi;
-    if (a >= pi)
-        a -= pi;
-    return a;
-}
-
 /* atan(t) on |t| <= tan(pi/8) as t + t^3 P(t^2). The coefficients are a minimax fit made for ld
 (Lawson iterations on 4000 Chebyshev nodes); the fit errs by 5e-9 rad and float evaluation by
 2.3e-8, so the folded angle below is within 1e-7 rad of atan2 (under one float ulp of pi): a point
@@ -126,12 +107,18 @@ inline v_float32x4 foldedAtan2Poly(v_float32x4 y, v_float32x4 x)
 #endif
 
 /** The voting's correction for a one-parameter model (k2 = 0) of the points [begin, end): the
-arithmetic of correctEdges for the positions (bit for bit), foldedAtan2Poly for the orientation.
-@p out's arrays must hold them. Returns the largest squared corrected radius among them. */
+positions h = u / (1 + k1 r^2) and the corrected normal orientations, folded into [0, pi) by
+foldedAtan2Poly. @p out's arrays must hold them. Returns the largest squared corrected radius
+among them.
+
+The orientation is the paper's Update_orientation: a radial map x -> c + g(r)(x - c) has Jacobian
+g I + (g'/r) u u^T (u = x - c), so the tangent t of an edge becomes t + mu u with
+mu = (g' / (r g)) (u . t) = -(2 k1 + 4 k2 r^2) g (u . t); the corrected normal is that tangent
+turned by -90 degrees (detail::associate tests the same normal). */
 inline float correctRangeForVoting(const CenteredEdges& in, double k1, size_t begin, size_t end, CorrectedEdges& out)
 {
     const float fk1 = (float)k1;
-    const float mk = -(2.f * fk1); // -(2 k1 + 4 k2 r^2) with k2 = 0, as correctedOrientation rounds it
+    const float mk = -(2.f * fk1); // -(2 k1 + 4 k2 r^2) with k2 = 0
     const float* ux = in.ux.data();
     const float* uy = in.uy.data();
     const float* nx = in.nx.data();

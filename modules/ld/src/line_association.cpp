@@ -131,7 +131,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
     auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates,
                          std::vector<std::vector<int>>& members) {
         const double hx = hxf, hy = hyf;
-        // The corrected normal (detail::correctedOrientation's, unnormalised) matters only for
+        // The corrected normal (Update_orientation, see correctRangeForVoting) matters only for
         // points within max_d of some line: it is computed for those alone. Its orientation is
         // within max_angle of the line's, modulo pi, when the sine of the angle between them is at
         // most sin(max_angle): no arctangent needed.
@@ -177,7 +177,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
     auto stripeBegin = [&](int t) { return t == stripes ? n : ((n * t / stripes) & ~(size_t)3); };
     std::vector<std::vector<std::vector<int>>> stripeMembers(stripes, std::vector<std::vector<int>>(nl));
 #if CV_SIMD128
-    // The corrected points as detail::correctEdges computes them (same float operations), padded
+    // The corrected points u / (1 + k1 r^2 + k2 r^4), in float as the exact test reads them, padded
     // to whole vectors with NaN, which no test accepts.
     const size_t padded = (n + 3) & ~(size_t)3;
     std::vector<float> hxs(padded, std::numeric_limits<float>::quiet_NaN()), hys(hxs);
