@@ -3,9 +3,8 @@
 // (thresholded votes, reused accumulators) against a vote from scratch: the same scores bit for bit.
 #include <gtest/gtest.h>
 #include "opencv2/ld.hpp"
+#include "test_data.hpp"
 
-#include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 
 namespace {
 
@@ -118,8 +117,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FastSearchOracle,
 
 TEST(FastSearchOracle, BuildingPng)
 {
-    const char* dir = std::getenv("LD_TEST_DATA");
-    const Mat image = dir ? imread(std::string(dir) + "/building.png", IMREAD_UNCHANGED) : Mat();
+    const Mat image = ld_test::loadTestImage("building.png");
     if (image.empty())
         GTEST_SKIP() << "LD_TEST_DATA is not set or has no building.png: the real-image oracle is skipped";
     expectSameAsExhaustive(image, "building.png");
