@@ -5,7 +5,6 @@
 #include "opencv2/ld.hpp"
 #include "test_data.hpp"
 
-
 namespace {
 
 using namespace cv;
