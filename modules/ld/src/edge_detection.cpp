@@ -26,6 +26,7 @@ Mat toGrayFloat(InputArray image, const char* argName)
     if (depth == CV_32F && !checkRange(src, true))
         CV_Error_(Error::StsBadArg, ("%s contains NaN or infinite values", argName));
     Mat gray;
+    gray.allocator = largeBufferAllocator();
     if (cn == 3)
         cvtColor(src, gray, COLOR_BGR2GRAY);
     else if (cn == 4)
@@ -33,6 +34,7 @@ Mat toGrayFloat(InputArray image, const char* argName)
     else
         gray = src;
     Mat out;
+    out.allocator = largeBufferAllocator();
     if (depth == CV_32F)
     {
         // Percentile thresholds and orientations do not depend on the scale of the grey levels,
@@ -150,6 +152,54 @@ inline v_float32x4 sampleBilinear4(const Mat& img, v_float32x4 x, v_float32x4 y)
     const v_float32x4 d(p[i1[0] + 1], p[i1[1] + 1], p[i1[2] + 1], p[i1[3] + 1]);
     return (one - fy) * ((one - fx) * a + fx * b) + fy * ((one - fx) * c + fx * d);
 }
+
+/** The 4x4 neighbourhoods of pixels (x .. x + 3, y): columns x - 1 ... x + 5 of rows y - 1 ...
+y + 2, loaded once for the samples ahead of and behind the four pixels. A sample one pixel away
+along a unit gradient has its bilinear corners among them, so sample() picks them by comparisons
+instead of sixteen scalar loads (a third of non-maximum suppression's time at 24 MP went to those
+gathers). The clamps, the corners and the arithmetic are sampleBilinear4's, so are the values.
+Only for 1 <= y <= rows - 3 and 1 <= x, x + 5 <= cols - 1, where every corner is inside. */
+struct Neighbourhood4
+{
+    Neighbourhood4(const Mat& img, int x, int y) : cols(img.cols), rows(img.rows), x0(x), y0(y)
+    {
+        for (int r = 0; r < 4; ++r)
+        {
+            const float* p = img.ptr<float>(y - 1 + r) + x - 1;
+            for (int c = 0; c < 4; ++c)
+                v[r][c] = v_load(p + c);
+        }
+    }
+
+    v_float32x4 sample(v_float32x4 x, v_float32x4 y) const
+    {
+        const v_float32x4 zero = v_setzero_f32(), one = v_setall_f32(1.f);
+        x = v_min(v_max(x, zero), v_setall_f32(cols - 1.f));
+        y = v_min(v_max(y, zero), v_setall_f32(rows - 1.f));
+        const v_int32x4 xi = v_min(v_trunc(x), v_setall_s32(cols - 2));
+        const v_int32x4 yi = v_min(v_trunc(y), v_setall_s32(rows - 2));
+        const v_float32x4 fx = x - v_cvt_f32(xi), fy = y - v_cvt_f32(yi);
+        // Offsets of the top-left corner from the pixel: -1, 0 or 1 in each direction.
+        const v_int32x4 dx = xi - (v_setall_s32(x0) + v_int32x4(0, 1, 2, 3)), dy = yi - v_setall_s32(y0);
+        const v_float32x4 xm = v_reinterpret_as_f32(dx == v_setall_s32(-1)), x0m = v_reinterpret_as_f32(dx == v_setzero_s32());
+        const v_float32x4 ym = v_reinterpret_as_f32(dy == v_setall_s32(-1)), y0m = v_reinterpret_as_f32(dy == v_setzero_s32());
+        // Per row of the neighbourhood, its left (column offset dx) and right (dx + 1) corners.
+        v_float32x4 left[4], right[4];
+        for (int r = 0; r < 4; ++r)
+        {
+            left[r] = v_select(xm, v[r][0], v_select(x0m, v[r][1], v[r][2]));
+            right[r] = v_select(xm, v[r][1], v_select(x0m, v[r][2], v[r][3]));
+        }
+        auto pickRow = [&](const v_float32x4* col, int below) {
+            return v_select(ym, col[below], v_select(y0m, col[1 + below], col[2 + below]));
+        };
+        const v_float32x4 a = pickRow(left, 0), b = pickRow(right, 0), c = pickRow(left, 1), d = pickRow(right, 1);
+        return (one - fy) * ((one - fx) * a + fx * b) + fy * ((one - fx) * c + fx * d);
+    }
+
+    int cols, rows, x0, y0;
+    v_float32x4 v[4][4];
+};
 #endif
 
 //! Sub-pixel position of the peak of the gradient norm along the gradient, from the norms one
@@ -185,7 +235,7 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     const int h = gray.rows, w = gray.cols;
     const int filterStripes = std::max(1, std::min(getNumThreads() * 2, h / 32));
     auto stripeRows = [&](int t) { return Range((int)((int64)h * t / filterStripes), (int)((int64)h * (t + 1) / filterStripes)); };
-    Mat smooth(gray.size(), CV_32F);
+    Mat smooth = detail::largeBuffer(gray.size(), CV_32F);
     const int radius = std::max(1, (int)std::ceil(3.0 * sigma));
     parallel_for_(Range(0, filterStripes), [&](const Range& r) {
         for (int t = r.start; t < r.end; ++t)
@@ -202,7 +252,8 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     const float a = (float)((2.0 - std::sqrt(2.0)) / 2.0), b = (float)(std::sqrt(2.0) - 1.0);
     const Matx13f smoothing(a, b, a);
     const Matx13f difference(-0.5f, 0.f, 0.5f);
-    Mat gx(smooth.size(), CV_32F), gy(smooth.size(), CV_32F), norm(smooth.size(), CV_32F);
+    Mat gx = detail::largeBuffer(smooth.size(), CV_32F), gy = detail::largeBuffer(smooth.size(), CV_32F),
+        norm = detail::largeBuffer(smooth.size(), CV_32F);
     std::vector<double> stripeMax(filterStripes, 0.0);
     parallel_for_(Range(0, filterStripes), [&](const Range& r) {
         for (int t = r.start; t < r.end; ++t)
@@ -232,7 +283,8 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     // pixel distance (finer than the usual 4-sector quantisation). The > / >= pair keeps exactly
     // one pixel on a two-pixel plateau. The strong pixels found seed the hysteresis, in stripes
     // of rows so that no pass over the whole image is needed to find them.
-    Mat state(h, w, CV_8U, Scalar(NOT_EDGE));
+    Mat state = detail::largeBuffer(Size(w, h), CV_8U);
+    state.setTo(Scalar(NOT_EDGE));
     const int stripes = std::max(1, std::min(getNumThreads() * 4, (h - 2) / 16));
     std::vector<std::vector<Point>> seeds(stripes);
     parallel_for_(Range(0, stripes), [&](const Range& range) {
@@ -270,8 +322,17 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
                         continue;
                     const v_float32x4 ux = v_load(dx + x) / m, uy = v_load(dy + x) / m;
                     const v_float32x4 vx = v_setall_f32((float)x) + lane;
-                    v_store_aligned(ahead, sampleBilinear4(norm, vx + ux, vy + uy));
-                    v_store_aligned(behind, sampleBilinear4(norm, vx - ux, vy - uy));
+                    if (y <= h - 3 && x + 5 <= w - 1)
+                    {
+                        const Neighbourhood4 around(norm, x, y);
+                        v_store_aligned(ahead, around.sample(vx + ux, vy + uy));
+                        v_store_aligned(behind, around.sample(vx - ux, vy - uy));
+                    }
+                    else
+                    {
+                        v_store_aligned(ahead, sampleBilinear4(norm, vx + ux, vy + uy));
+                        v_store_aligned(behind, sampleBilinear4(norm, vx - ux, vy - uy));
+                    }
                     int bits = v_signmask(pass);
                     while (bits)
                     {

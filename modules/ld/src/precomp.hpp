@@ -18,6 +18,12 @@ namespace detail {
 //! Milliseconds since an arbitrary origin, for stage timings.
 inline double nowMs() { return static_cast<double>(getTickCount()) * 1000.0 / getTickFrequency(); }
 
+/** An uninitialised image-sized buffer whose pages the system is asked to map huge (see
+large_buffers.cpp); small buffers come from OpenCV's default allocator. Mats created through a
+Mat whose allocator is largeBufferAllocator() (convertTo, a filter's output) get the same. */
+Mat largeBuffer(Size size, int type);
+MatAllocator* largeBufferAllocator();
+
 //! Reads an InputArray of 2-D points (vector<Point2f>, CV_32FC2 or Nx2 CV_32F) as Point2f.
 std::vector<Point2f> readPoints(InputArray points, const char* argName);
 //! Reads an InputArray of scalars (vector<float>, CV_32F or CV_64F) as float.
