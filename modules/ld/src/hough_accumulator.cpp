@@ -916,32 +916,43 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
         clearSlot(slot);
 }
 
-void HoughAccumulator::votePlane(size_t keep, float threshold)
+std::vector<Range> HoughAccumulator::planeBlocks(int firstRow, int endRow) const
 {
-    const int rows = g_.rows;
     // Four blocks per thread, taken as they come: the strong lines of a photograph gather in a few
     // rows (facades: near 0 and 90 degrees), which would leave a thread idle behind the other with
     // one block each. Blocks of at least 64 rows keep the two extra rows of each under 3%.
+    const int rows = endRow - firstRow;
     const int blocks = std::max(1, std::min(4 * getNumThreads(), rows / 64));
-    if ((int)workers_.size() < blocks)
-        workers_.resize(blocks);
-    parallel_for_(Range(0, blocks), [&](const Range& r) {
-        for (int b = r.start; b < r.end; ++b)
-        {
-            workers_[b].keep = keep;
-            workers_[b].threshold = threshold;
-            workers_[b].pruned = threshold > 0.f;
-            voteBlock(workers_[b], (int)((int64)rows * b / blocks), (int)((int64)rows * (b + 1) / blocks));
-        }
-    }, (double)blocks);
-    activeWorkers_ = blocks;
-    peaks_.clear();
+    std::vector<Range> ranges(blocks);
     for (int b = 0; b < blocks; ++b)
-        peaks_.insert(peaks_.end(), workers_[b].peaks.begin(), workers_[b].peaks.end());
+        ranges[b] = Range(firstRow + (int)((int64)rows * b / blocks), firstRow + (int)((int64)rows * (b + 1) / blocks));
+    return ranges;
+}
+
+void HoughAccumulator::votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker)
+{
+    const int count = (int)blocks.size();
+    if ((int)workers_.size() < firstWorker + count)
+        workers_.resize(firstWorker + count);
+    parallel_for_(Range(0, count), [&](const Range& r) {
+        for (int i = r.start; i < r.end; ++i)
+        {
+            Worker& w = workers_[firstWorker + i];
+            w.keep = keep;
+            w.threshold = threshold;
+            w.pruned = threshold > 0.f;
+            voteBlock(w, blocks[i].start, blocks[i].end);
+        }
+    }, (double)count);
+    if (firstWorker == 0)
+        peaks_.clear();
+    for (int i = 0; i < count; ++i)
+        peaks_.insert(peaks_.end(), workers_[firstWorker + i].peaks.begin(), workers_[firstWorker + i].peaks.end());
+    activeWorkers_ = firstWorker + count;
 }
 
 double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
-                              double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint)
+                              double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint, bool preview)
 {
     lines.clear();
     peaks_.clear();
@@ -965,9 +976,34 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     the hint (a hint off by less than half still saves most exact votes), then keeping all: the
     same lines either way. */
     float threshold = std::max(0.f, thresholdHint);
+    const int rows = g_.rows;
+    const std::vector<Range> plane = planeBlocks(0, rows);
     for (int attempt = 0;; ++attempt)
     {
-        votePlane(keep, threshold);
+        const int previewRows = 64;
+        if (preview && attempt == 0 && threshold <= 0.f && rows >= 8 * previewRows)
+        {
+            /* No hint (the first p of a search): the rows from 0 and from 90 degrees, where the
+            lines of most photographs gather, are voted first without a threshold, 32 rows each
+            (3.2 degrees by default), one range per thread; 0.8 of the N-th line among their
+            peaks then serves the other rows as a hint would. Like a hint, it only changes the
+            time: when the N-th line of the whole plane ends below it, the plane is voted again.
+            Measured on the first p: building.png 9.1 -> 7.0 ms, the 1920x1080 facade 25.4 ->
+            17.1 ms (16 or 64 rows: no better). Two whole blocks (a quarter of the rows) instead:
+            6.1 and 23 ms, the unthresholded strong rows costing more than the hint saves. */
+            const int half = rows / 2;
+            const std::vector<Range> preview = { Range(0, previewRows), Range(half, half + previewRows) };
+            votePlane(keep, 0.f, preview, 0);
+            const std::vector<HoughPeak> seen = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
+            if ((int)seen.size() == maxLines)
+                threshold = 0.8f * seen.back().votes;
+            std::vector<Range> rest = planeBlocks(previewRows, half);
+            const std::vector<Range> upper = planeBlocks(half + previewRows, rows);
+            rest.insert(rest.end(), upper.begin(), upper.end());
+            votePlane(keep, threshold, rest, (int)preview.size());
+        }
+        else
+            votePlane(keep, threshold, plane, 0);
         lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
         bool pruned = false;
         float reached = 0.f;
@@ -984,7 +1020,7 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
             threshold *= 0.5f;
         else
         {
-            votePlane(std::numeric_limits<size_t>::max() / 4, 0.f);
+            votePlane(std::numeric_limits<size_t>::max() / 4, 0.f, plane, 0);
             lines = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
             break;
         }

@@ -64,10 +64,12 @@ public:
 
     @p thresholdHint, when positive, is a guess of votes the N-th line will have at least (from a
     neighbouring p): the vote then skips the exact votes of the cells that cannot reach it, and if
-    the guess proves wrong the plane is voted again without it. The lines do not depend on it,
+    the guess proves wrong the plane is voted again without it. Without a hint, @p preview lets
+    the vote find one itself from a few rows voted first; false votes the whole plane without a
+    threshold, the reference the others are tested against. The lines do not depend on either,
     only the time does. */
     double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
-                std::vector<HoughPeak>& lines, float thresholdHint = 0.f);
+                std::vector<HoughPeak>& lines, float thresholdHint = 0.f, bool preview = true);
 
     int rows() const { return g_.rows; }
     //! How many votes had to be redone without a threshold (for tests and benchmarks).
@@ -124,7 +126,11 @@ private:
     static void addPeak(Worker& w, float v, int row, int cell);
     void collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
                       bool nextFlipped, int lo, int hi) const;
-    void votePlane(size_t keep, float threshold);
+    //! Rows firstRow .. endRow - 1 in blocks voted in parallel (votePlane).
+    std::vector<Range> planeBlocks(int firstRow, int endRow) const;
+    //! Votes @p blocks (ranges of rows) with workers firstWorker, ... and collects their peaks
+    //! into peaks_: after those of the workers before firstWorker, which are kept.
+    void votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker);
     std::vector<HoughPeak> selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep);
 
     const HoughGeometry& g_;

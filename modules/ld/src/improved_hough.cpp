@@ -37,12 +37,12 @@ HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSiz
 }
 
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
-                std::vector<HoughLine>& lines, float thresholdHint)
+                std::vector<HoughLine>& lines, float thresholdHint, bool preview)
 {
     const DivisionModel model = DivisionModel::fromPWithCenter(p, in.center, in.rMax);
     std::vector<HoughPeak> peaks;
     const double score = acc.vote(in.centered, model.k1, params.maxLines, params.minAngleSep, params.minDistanceSep, peaks,
-                                  thresholdHint);
+                                  thresholdHint, preview);
     lines.clear();
     for (const HoughPeak& pk : peaks)
     {
@@ -60,7 +60,7 @@ double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, 
 {
     const HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
     HoughAccumulator acc(geometry);
-    return scoreAtP(in, p, params, acc, lines);
+    return scoreAtP(in, p, params, acc, lines, 0.f, false);
 }
 
 } // namespace detail

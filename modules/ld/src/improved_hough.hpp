@@ -25,12 +25,13 @@ std::vector<double> pGrid(const EstimationParams& params);
 
 class HoughAccumulator;
 
-//! One slice of Algorithm 1: the score of p and its N best lines (image coordinates).
+//! One slice of Algorithm 1: the score of p and its N best lines (image coordinates), from the
+//! whole plane voted without a threshold (the reference of the tests).
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines);
-//! The same with a caller's accumulator, whose buffers serve from one p to the next, and a
-//! threshold hint for it (HoughAccumulator::vote).
+//! The same with a caller's accumulator, whose buffers serve from one p to the next, a threshold
+//! hint for it and whether it may find one itself without (HoughAccumulator::vote).
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
-                std::vector<HoughLine>& lines, float thresholdHint = 0.f);
+                std::vector<HoughLine>& lines, float thresholdHint = 0.f, bool preview = true);
 
 /** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
 wants scored (they land in scores / lines) and leaves the rest NaN. */
