@@ -51,7 +51,7 @@ ld_cli_test(demo ARGS --cwd ${W}/demo --json -
 # The demo's facade has over 25000 edge points: the default search scores part of the grid (null
 # scores in the JSON) and finds the p0 of the exhaustive search, which scores all of it.
 ld_cli_test(demo_default_search ARGS --cwd ${W}/demo_default --json -
-  --expect "8 <= sum(s['score'] is not None for s in d['hough_scores']) < 31 and d['p0'] == 1.2"
+  --expect "5 <= sum(s['score'] is not None for s in d['hough_scores']) < 12 and d['p0'] == 1.2"
   -- ${CORRECT} --demo -o default_search.png --json -)
 ld_cli_test(demo_exhaustive_search ARGS --cwd ${W}/demo_exhaustive --json -
   --expect "all(s['score'] is not None for s in d['hough_scores']) and len(d['hough_scores']) == 31 and d['p0'] == 1.2"

@@ -1,5 +1,6 @@
 // Coarse-to-fine search of p in the Hough space (params.fastSearch): the p of the grid that
-// Algorithm 1's exhaustive loop would choose, found by scoring about a third of the grid.
+// Algorithm 1's exhaustive loop would choose, found by scoring about a fifth of the grid in full
+// and the coarse values on a quarter of the points.
 #include "improved_hough.hpp"
 
 namespace cv {
@@ -31,6 +32,20 @@ image with fewer than 25000 edge points, which costs little to vote at every p, 
 relief is under 0.15, is voted at every p: then 0 of the 700 differ, and 11 of the 269 scenes with
 25000 points or more (none of them whole scenes; building.png: relief 0.32) take the exhaustive
 path. */
+/* The coarse pass only ranks its values: which coarse maximum to climb from, and whether the curve
+has relief at all. It ranks them by the votes of every fourth edge point (kCoarseSampleStep, in
+the order stage 1 gives them, so a quarter of every line), which cost a third to a half of a full
+vote; the climb and the final rules score in full. Measured on 270 scenes of the validation: a
+sampled score, scaled by the ratio of full to sampled score at the candidate, is within -9 % and
++12 % of the full one (1st and 99th percentiles -4 % and +7 %), and a coarse value whose full
+score is within kPlateau of the best is at most 3.6 % below it by its scaled sampled score. The
+coarse values within kSampledMargin (5 %) of the best by that score are therefore scored in full,
+so that the plateau rule reaches from them as it did when every coarse value was scored in full;
+without this, 1 of 700 scenes lost the exhaustive p0 (a coarse value 1.9 % below the best, 3.1 %
+by its sampled score, was the way to the optimum). With it, 0 of the 700 differ (ld_validate_search
+small 400, large 300), and the scenes of 25000 points or more score 7.3 values in full on
+average instead of 12.8, plus 7 sampled ones. Hough stage: building.png 55 -> 56 ms (a flat top:
+11 values in full instead of 14), the 1920x1080 facade 172 -> 132 ms, 24 MP 1158 -> 900 ms. */
 const size_t kMinPointsForCoarseSearch = 25000;
 const double kMinCoarseRelief = 0.15;
 const double kCoarseStep = 0.5;     // in p
@@ -38,6 +53,7 @@ const double kNeighbourhood = 0.2;  // in p
 const double kPlateau = 0.02;       // relative score
 const double kCandidateMargin = 0.05;
 const int kCandidates = 1;
+const double kSampledMargin = 0.05; // kPlateau and the error of a sampled score (see below)
 
 //! Index of the largest score among the scored ones; the first on ties, as the exhaustive loop.
 int bestScored(const std::vector<double>& scores)
@@ -53,7 +69,8 @@ int bestScored(const std::vector<double>& scores)
 
 void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, const EstimationParams& params,
                         std::vector<double>& scores, std::vector<std::vector<HoughLine>>&,
-                        const std::function<void(const std::vector<int>&)>& scoreGridIndices)
+                        const std::function<void(const std::vector<int>&)>& scoreGridIndices,
+                        const std::function<std::vector<double>(const std::vector<int>&)>& coarseScores)
 {
     const int count = (int)grid.size();
     const int stride = std::max(1, (int)std::lround(kCoarseStep / params.pStep));
@@ -82,14 +99,14 @@ void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, c
         coarse.push_back(i);
     if (coarse.back() != count - 1)
         coarse.push_back(count - 1);
-    score(coarse);
+    const std::vector<double> sampled = coarseScores(coarse);
 
     double coarseBest = -std::numeric_limits<double>::infinity();
     double coarseWorst = std::numeric_limits<double>::infinity();
-    for (int i : coarse)
+    for (double v : sampled)
     {
-        coarseBest = std::max(coarseBest, scores[i]);
-        coarseWorst = std::min(coarseWorst, scores[i]);
+        coarseBest = std::max(coarseBest, v);
+        coarseWorst = std::min(coarseWorst, v);
     }
     if (!(coarseBest > 0.0) || 1.0 - coarseWorst / coarseBest < kMinCoarseRelief)
     {   // a flat curve: its coarse maximum does not say where the peak is
@@ -98,18 +115,22 @@ void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, c
     }
 
     // The coarse local maxima within kCandidateMargin of the best, strongest first.
-    std::vector<int> candidates;
+    std::vector<int> order;
     for (size_t k = 0; k < coarse.size(); ++k)
     {
-        const double s = scores[coarse[k]];
-        const bool leftOk = k == 0 || s >= scores[coarse[k - 1]];
-        const bool rightOk = k + 1 == coarse.size() || s >= scores[coarse[k + 1]];
+        const double s = sampled[k];
+        const bool leftOk = k == 0 || s >= sampled[k - 1];
+        const bool rightOk = k + 1 == coarse.size() || s >= sampled[k + 1];
         if (leftOk && rightOk && s >= (1.0 - kCandidateMargin) * coarseBest)
-            candidates.push_back(coarse[k]);
+            order.push_back((int)k);
     }
-    std::stable_sort(candidates.begin(), candidates.end(), [&](int a, int b) { return scores[a] > scores[b]; });
-    if ((int)candidates.size() > kCandidates)
-        candidates.resize(kCandidates);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return sampled[a] > sampled[b]; });
+    if ((int)order.size() > kCandidates)
+        order.resize(kCandidates);
+    std::vector<int> candidates;
+    for (int k : order)
+        candidates.push_back(coarse[k]);
+    score(candidates);
 
     // Climb from each: move to the better of c - h and c + h while it beats c, then halve h.
     for (int c : candidates)
@@ -130,6 +151,20 @@ void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, c
             if (h == 1)
                 break;
         }
+    }
+
+    /* The coarse values that may lie on the plateau of the best, scored in full so that the rule
+    below reaches from them as it does from any scored value: the sampled scores, scaled by the
+    ratio of full to sampled score at the first candidate, within kSampledMargin of the best. */
+    if (!candidates.empty())
+    {
+        const double scale = scores[candidates[0]] / sampled[order[0]];
+        const double best = scores[bestScored(scores)];
+        std::vector<int> nearTop;
+        for (size_t k = 0; k < coarse.size(); ++k)
+            if (sampled[k] * scale >= (1.0 - kSampledMargin) * best)
+                nearTop.push_back(coarse[k]);
+        score(nearTop);
     }
 
     // The neighbourhood of the best and the plateau around it, until nothing new is scored.

@@ -36,6 +36,29 @@ HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSiz
     centered = centerEdges(pts, angles, center);
 }
 
+HoughInput HoughInput::everyNthPoint(int step) const
+{
+    // Only what the vote reads: the geometry and the centred points (pts and angles stay empty).
+    HoughInput out;
+    out.imageSize = imageSize;
+    out.center = center;
+    out.rMax = rMax;
+    const size_t n = centered.size();
+    const size_t m = (n + step - 1) / step;
+    out.centered.ux.resize(m);
+    out.centered.uy.resize(m);
+    out.centered.nx.resize(m);
+    out.centered.ny.resize(m);
+    for (size_t i = 0, k = 0; i < n; i += step, ++k)
+    {
+        out.centered.ux[k] = centered.ux[i];
+        out.centered.uy[k] = centered.uy[i];
+        out.centered.nx[k] = centered.nx[i];
+        out.centered.ny[k] = centered.ny[i];
+    }
+    return out;
+}
+
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
                 std::vector<HoughLine>& lines, float thresholdHint, bool preview)
 {
@@ -129,10 +152,24 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
     if (!params.fastSearch)
         scoreIndices(in, result.pValues, all, params, acc, result.scores, lines);
     else
-        detail::coarseToFineSearch(in, result.pValues, params, result.scores, lines,
-                                   [&](const std::vector<int>& idx) {
-                                       scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines);
-                                   });
+    {
+        // The coarse pass's scores, of a quarter of the points, with hints of their own.
+        const detail::HoughInput sample = in.everyNthPoint(detail::kCoarseSampleStep);
+        std::vector<double> sampleScores(count, std::numeric_limits<double>::quiet_NaN());
+        std::vector<std::vector<HoughLine>> sampleLines(count);
+        detail::coarseToFineSearch(
+            in, result.pValues, params, result.scores, lines,
+            [&](const std::vector<int>& idx) {
+                scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines);
+            },
+            [&](const std::vector<int>& idx) {
+                scoreIndices(sample, result.pValues, idx, params, acc, sampleScores, sampleLines);
+                std::vector<double> out;
+                for (int i : idx)
+                    out.push_back(sampleScores[i]);
+                return out;
+            });
+    }
 
     // p0: the largest score; the first one on ties, as Algorithm 1's strict '>' does.
     int best = -1;

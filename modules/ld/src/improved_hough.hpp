@@ -13,12 +13,17 @@ namespace detail {
 struct HoughInput
 {
     HoughInput(InputArray points, InputArray orientations, Size imageSize);
+    //! Every @p step-th point of this input, in order (the coarse pass of coarseToFineSearch).
+    HoughInput everyNthPoint(int step) const;
     Size imageSize;
     Point2d center;
     double rMax;
     std::vector<Point2f> pts;
     std::vector<float> angles;
     CenteredEdges centered;
+
+private:
+    HoughInput() = default;
 };
 
 std::vector<double> pGrid(const EstimationParams& params);
@@ -34,10 +39,14 @@ double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, 
                 std::vector<HoughLine>& lines, float thresholdHint = 0.f, bool preview = true);
 
 /** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
-wants scored (they land in scores / lines) and leaves the rest NaN. */
+wants scored (they land in scores / lines) and leaves the rest NaN. Its coarse pass ranks values
+of p by @p coarseScores, which returns, for the indices given, the scores of every
+kCoarseSampleStep-th edge point (the search's own estimates: never reported). */
+const int kCoarseSampleStep = 4;
 void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, const EstimationParams& params,
                         std::vector<double>& scores, std::vector<std::vector<HoughLine>>& lines,
-                        const std::function<void(const std::vector<int>&)>& scoreGridIndices);
+                        const std::function<void(const std::vector<int>&)>& scoreGridIndices,
+                        const std::function<std::vector<double>(const std::vector<int>&)>& coarseScores);
 
 } // namespace detail
 } // namespace ld

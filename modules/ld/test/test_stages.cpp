@@ -197,10 +197,11 @@ TEST(Hough, ScoreAtPMatchesTheFullSearch)
     RNG rng(3);
     const DistortedLines data = sampleDistortedLines(DivisionModel::fromP(0.9, size), size, 8, rng);
     EstimationParams params;
+    params.fastSearch = false;  // every p scored; the default search skips most
     const HoughResult hough = houghDivisionLines(data.points, data.orientations, size, params);
     std::vector<HoughLine> lines;
     const double s = houghScoreAtP(data.points, data.orientations, size, 0.5, params, lines);
-    EXPECT_NEAR(s, hough.scores[5], 1e-6 * s);
+    EXPECT_EQ(s, hough.scores[5]);
 }
 
 TEST(Newton, ConvergesToTheTruePOnExactPoints)
