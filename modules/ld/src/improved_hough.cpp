@@ -124,11 +124,15 @@ p grows with p), lets one accumulator's buffers serve every p, and gives each p 
 hint of the nearest p scored before it. */
 void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
                   const EstimationParams& params, detail::HoughAccumulator& acc, std::vector<double>& scores,
-                  std::vector<std::vector<HoughLine>>& lines)
+                  std::vector<std::vector<HoughLine>>& lines, const std::function<float(int)>& fallbackHint = nullptr)
 {
     for (int i : indices)
-        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i],
-                                     thresholdHint(i, grid, scores, lines, params.maxLines));
+    {
+        float hint = thresholdHint(i, grid, scores, lines, params.maxLines);
+        if (hint <= 0.f && fallbackHint)
+            hint = fallbackHint(i);
+        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i], hint);
+    }
 }
 
 } // namespace
@@ -160,7 +164,15 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
         detail::coarseToFineSearch(
             in, result.pValues, params, result.scores, lines,
             [&](const std::vector<int>& idx) {
-                scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines);
+                /* The first p scored in full has no full neighbour for a hint; the sampled N-th
+                line's votes, scaled to all the points, give one. A line of n points has about
+                n / 4 in the sample, and so about a quarter of its votes: 0.75 of that scaled
+                estimate (0.6 of it with the 0.8 of a hint at the same p) leaves room for the
+                sample's noise. Measured on building.png: its first full p 7.0 -> 3.7 ms. */
+                scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines, [&](int i) {
+                    return 0.75f * detail::kCoarseSampleStep *
+                           thresholdHint(i, result.pValues, sampleScores, sampleLines, params.maxLines);
+                });
             },
             [&](const std::vector<int>& idx) {
                 scoreIndices(sample, result.pValues, idx, params, acc, sampleScores, sampleLines);

@@ -33,11 +33,13 @@ public:
             total *= (size_t)sizes[i];
         if (data || total < kMinBytes)
             return Mat::getDefaultAllocator()->allocate(dims, sizes, type, data, step, flags, usage);
+        // Whole huge pages: the tail of the last one would be small pages otherwise.
+        const size_t rounded = (total + kHugePage - 1) / kHugePage * kHugePage;
         void* p = nullptr;
-        if (posix_memalign(&p, kHugePage, total) != 0 || !p)
+        if (posix_memalign(&p, kHugePage, rounded) != 0 || !p)
             CV_Error_(Error::StsNoMem, ("failed to allocate %zu bytes for an image buffer", total));
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
-        madvise(p, total, MADV_HUGEPAGE);  // a hint: without it the pages are small, not wrong
+        madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without it the pages are small, not wrong
 #endif
         // Continuous, as the default allocator lays a Mat out.
         size_t s = CV_ELEM_SIZE(type);

@@ -108,6 +108,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
         e[j] = lines[j].distance + nx[j] * model.center.x + ny[j] * model.center.y;
     }
     const double sinMaxAngle = std::sin(params.maxAngle * CV_PI / 180.0);
+    const double sinMaxAngle2 = sinMaxAngle * sinMaxAngle;
     const double density = in.density, diagonal = in.diagonal;
     const double tests = (180.0 / params.angleStep) * (2.0 * diagonal / params.distanceStep) *
                          (std::floor((params.pMax - params.pMin) / params.pStep) + 1.0);
@@ -135,7 +136,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
         // points within max_d of some line: it is computed for those alone. Its orientation is
         // within max_angle of the line's, modulo pi, when the sine of the angle between them is at
         // most sin(max_angle): no arctangent needed.
-        double cnx = 0.0, cny = 0.0, cnorm = -1.0;
+        double cnx = 0.0, cny = 0.0, cnorm2 = -1.0;
         // The paper leaves open whether a point may join several lines; it joins the nearest
         // only, so that no point weighs twice in E(p) (Equation 11).
         int bestLine = -1;
@@ -144,15 +145,17 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
             const double dist = std::abs(nx[j] * hx + ny[j] * hy + e[j]);
             if (dist > bestDist)
                 return;
-            if (cnorm < 0.0)
+            if (cnorm2 < 0.0)
             {
                 const double ut = -(double)ux * sinAngle[i] + (double)uy * cosAngle[i];
                 const double mu = -(2.0 * fk1 + 4.0 * fk2 * r2) * g * ut;
                 cnx = cosAngle[i] + mu * uy;
                 cny = sinAngle[i] - mu * ux;
-                cnorm = std::hypot(cnx, cny);
+                cnorm2 = cnx * cnx + cny * cny;
             }
-            if (std::abs(cnx * ny[j] - cny * nx[j]) > sinMaxAngle * cnorm)
+            // |cross| > sin(max_angle) |n|, squared: no square root (hypot was a fifth of the test).
+            const double cross = cnx * ny[j] - cny * nx[j];
+            if (cross * cross > sinMaxAngle2 * cnorm2)
                 return;
             bestDist = dist;
             bestLine = (int)j;
