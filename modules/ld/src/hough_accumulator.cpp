@@ -980,7 +980,7 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     const std::vector<Range> plane = planeBlocks(0, rows);
     for (int attempt = 0;; ++attempt)
     {
-        const int previewRows = 64;
+        const int previewRows = 32;
         if (preview && attempt == 0 && threshold <= 0.f && rows >= 8 * previewRows)
         {
             /* No hint (the first p of a search): the rows from 0 and from 90 degrees, where the
