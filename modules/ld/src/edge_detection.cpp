@@ -7,8 +7,10 @@ namespace ld {
 
 namespace detail {
 
-//! Gray CV_32F copy of an image ld accepts; throws a clear error for anything else.
-Mat toGrayFloat(InputArray image, const char* argName)
+/** The single-channel image of an image ld accepts (a view of it when it is gray, else its
+conversion to gray), and in @p scale the factor its values take when converted to CV_32F;
+throws a clear error for anything else. */
+Mat toGray(InputArray image, const char* argName, double& scale)
 {
     Mat src = image.getMat();
     if (src.empty())
@@ -33,8 +35,7 @@ Mat toGrayFloat(InputArray image, const char* argName)
         cvtColor(src, gray, COLOR_BGRA2GRAY);
     else
         gray = src;
-    Mat out;
-    out.allocator = largeBufferAllocator();
+    scale = 1.0;
     if (depth == CV_32F)
     {
         // Percentile thresholds and orientations do not depend on the scale of the grey levels,
@@ -42,11 +43,9 @@ Mat toGrayFloat(InputArray image, const char* argName)
         double lo = 0, hi = 0;
         minMaxLoc(gray, &lo, &hi);
         const double peak = std::max(std::abs(lo), std::abs(hi));
-        gray.convertTo(out, CV_32F, peak > 1.0 ? 1.0 / peak : 1.0);
+        scale = peak > 1.0 ? 1.0 / peak : 1.0;
     }
-    else
-        gray.convertTo(out, CV_32F);
-    return out;
+    return gray;
 }
 
 } // namespace detail
@@ -223,50 +222,55 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
         highPercentile >= 1.0 || lowPercentile > highPercentile)
         CV_Error_(Error::StsOutOfRange, ("percentiles must satisfy 0 <= low <= high < 1, got low %g, high %g",
                                          lowPercentile, highPercentile));
-    Mat gray = detail::toGrayFloat(image, "image");
-
-    // The paper uses a recursive approximation of the Gaussian for speed; OpenCV's separable
-    // kernel is exact to 3 sigma and fast enough, so accuracy wins here.
-    //
-    // OpenCV's filters run on one thread, so the image is filtered in stripes of rows in
-    // parallel: a filter given a stripe (a view into the whole image, without BORDER_ISOLATED)
-    // reads the rows around it from the image and applies the border only at the image's own
-    // edges, so the result is the same bit for bit as one call on the whole image.
+    double scale = 1.0;
+    const Mat gray = detail::toGray(image, "image", scale);
     const int h = gray.rows, w = gray.cols;
-    const int filterStripes = std::max(1, std::min(getNumThreads() * 2, h / 32));
-    auto stripeRows = [&](int t) { return Range((int)((int64)h * t / filterStripes), (int)((int64)h * (t + 1) / filterStripes)); };
-    Mat smooth = detail::largeBuffer(gray.size(), CV_32F);
-    const int radius = std::max(1, (int)std::ceil(3.0 * sigma));
-    parallel_for_(Range(0, filterStripes), [&](const Range& r) {
-        for (int t = r.start; t < r.end; ++t)
-        {
-            const Range rows = stripeRows(t);
-            Mat out = smooth.rowRange(rows);
-            GaussianBlur(gray.rowRange(rows), out, Size(2 * radius + 1, 2 * radius + 1), sigma, sigma, BORDER_REFLECT);
-        }
-    }, (double)filterStripes);
-    gray.release();
 
-    // The masks of §2 are separable: 0.5 * [a b a]^T x [-1 0 1] with a = (2 - sqrt 2)/2,
-    // b = sqrt 2 - 1; their gradient norm is invariant under 45-degree rotations.
+    /* Smoothing and gradient in one pass over stripes of rows, in parallel: each stripe converts
+    the grey rows it needs to float, smooths them into a buffer of its own and takes the gradient
+    of that, so the float image and the smoothed one never exist whole (at 24 MP they were 96 MB
+    each, written and read again from memory). Every filter runs on a view whose parent buffer
+    holds the rows around it that the whole image has (the kernel's reach), or ends where the
+    image ends: OpenCV's filters read the rows around a view from its parent and apply the border
+    only at the parent's edges, so the result is the same bit for bit as filtering the whole
+    image at once.
+
+    The paper uses a recursive approximation of the Gaussian for speed; OpenCV's separable kernel
+    is exact to 3 sigma and fast enough, so accuracy wins here. The masks of §2 are separable:
+    0.5 * [a b a]^T x [-1 0 1] with a = (2 - sqrt 2)/2, b = sqrt 2 - 1; their gradient norm is
+    invariant under 45-degree rotations. */
+    const int radius = std::max(1, (int)std::ceil(3.0 * sigma));
     const float a = (float)((2.0 - std::sqrt(2.0)) / 2.0), b = (float)(std::sqrt(2.0) - 1.0);
     const Matx13f smoothing(a, b, a);
     const Matx13f difference(-0.5f, 0.f, 0.5f);
-    Mat gx = detail::largeBuffer(smooth.size(), CV_32F), gy = detail::largeBuffer(smooth.size(), CV_32F),
-        norm = detail::largeBuffer(smooth.size(), CV_32F);
+    Mat gx = detail::largeBuffer(gray.size(), CV_32F), gy = detail::largeBuffer(gray.size(), CV_32F),
+        norm = detail::largeBuffer(gray.size(), CV_32F);
+    // Stripes of 64 rows keep a stripe's float rows and smoothed rows (with their margins) in the
+    // last-level cache at 6000 pixels a row.
+    const int filterRows = 64;
+    const int filterStripes = (h + filterRows - 1) / filterRows;
     std::vector<double> stripeMax(filterStripes, 0.0);
     parallel_for_(Range(0, filterStripes), [&](const Range& r) {
+        Mat grayRows, smoothRows;  // reused by the stripes of this range
         for (int t = r.start; t < r.end; ++t)
         {
-            const Range rows = stripeRows(t);
-            Mat sx = gx.rowRange(rows), sy = gy.rowRange(rows), sn = norm.rowRange(rows);
-            sepFilter2D(smooth.rowRange(rows), sx, CV_32F, difference, smoothing, Point(-1, -1), 0, BORDER_REFLECT);
-            sepFilter2D(smooth.rowRange(rows), sy, CV_32F, smoothing, difference, Point(-1, -1), 0, BORDER_REFLECT);
+            const int y0 = t * filterRows, y1 = std::min(h, y0 + filterRows);
+            // The gradient of rows y0 .. y1 - 1 reads the smoothed rows s0 .. s1 - 1, and their
+            // smoothing the grey rows g0 .. g1 - 1.
+            const int s0 = std::max(0, y0 - 1), s1 = std::min(h, y1 + 1);
+            const int g0 = std::max(0, s0 - radius), g1 = std::min(h, s1 + radius);
+            gray.rowRange(g0, g1).convertTo(grayRows, CV_32F, scale);
+            smoothRows.create(s1 - s0, w, CV_32F);
+            GaussianBlur(grayRows.rowRange(s0 - g0, s1 - g0), smoothRows, Size(2 * radius + 1, 2 * radius + 1), sigma,
+                         sigma, BORDER_REFLECT);
+            const Mat smoothed = smoothRows.rowRange(y0 - s0, y1 - s0);
+            Mat sx = gx.rowRange(y0, y1), sy = gy.rowRange(y0, y1), sn = norm.rowRange(y0, y1);
+            sepFilter2D(smoothed, sx, CV_32F, difference, smoothing, Point(-1, -1), 0, BORDER_REFLECT);
+            sepFilter2D(smoothed, sy, CV_32F, smoothing, difference, Point(-1, -1), 0, BORDER_REFLECT);
             magnitude(sx, sy, sn);
             minMaxLoc(sn, nullptr, &stripeMax[t]);
         }
-    }, (double)filterStripes);
-    smooth.release();
+    }, (double)std::min(filterStripes, 4 * getNumThreads()));
     CV_Assert(norm.isContinuous());
     const double maxNorm = *std::max_element(stripeMax.begin(), stripeMax.end());
 
