@@ -33,19 +33,23 @@ relief is under 0.15, is voted at every p: then 0 of the 700 differ, and 11 of t
 25000 points or more (none of them whole scenes; building.png: relief 0.32) take the exhaustive
 path. */
 /* The coarse pass only ranks its values: which coarse maximum to climb from, and whether the curve
-has relief at all. It ranks them by the votes of every fourth edge point (kCoarseSampleStep, in
-the order stage 1 gives them, so a quarter of every line), which cost a third to a half of a full
-vote; the climb and the final rules score in full. Measured on 270 scenes of the validation: a
-sampled score, scaled by the ratio of full to sampled score at the candidate, is within -9 % and
-+12 % of the full one (1st and 99th percentiles -4 % and +7 %), and a coarse value whose full
-score is within kPlateau of the best is at most 3.6 % below it by its scaled sampled score. The
-coarse values within kSampledMargin (5 %) of the best by that score are therefore scored in full,
-so that the plateau rule reaches from them as it did when every coarse value was scored in full;
-without this, 1 of 700 scenes lost the exhaustive p0 (a coarse value 1.9 % below the best, 3.1 %
-by its sampled score, was the way to the optimum). With it, 0 of the 700 differ (ld_validate_search
-small 400, large 300), and the scenes of 25000 points or more score 7.3 values in full on
-average instead of 12.8, plus 7 sampled ones. Hough stage: building.png 55 -> 56 ms (a flat top:
-11 values in full instead of 14), the 1920x1080 facade 172 -> 132 ms, 24 MP 1158 -> 900 ms. */
+has relief at all. It ranks them by the votes of every fourth edge point, every fifth to eighth
+on images of more than 62500 points (coarseSampleStep; in the order stage 1 gives the points, so
+a share of every line), which cost a third to a half of a full vote; the climb and the final
+rules score in full. Measured on 270 scenes of the validation (every fourth point): a sampled
+score, scaled by the ratio of full to sampled score at the candidate, is within -9 % and +12 % of
+the full one (1st and 99th percentiles -4 % and +7 %), and a coarse value whose full score is
+within kPlateau of the best is at most 3.6 % below it by its scaled sampled score; on the 89
+scenes of 62500 points or more of the large and huge sets (every fifth to eighth point): -11 % to
++17 % (1st and 99th percentiles -10 % and +9 %), at most 1.7 % below. The coarse values within
+kSampledMargin (5 %) of the best by that score are therefore scored in full, so that the plateau
+rule reaches from them as it did when every coarse value was scored in full; without this, 1 of
+700 scenes lost the exhaustive p0 (a coarse value 1.9 % below the best, 3.1 % by its sampled
+score, was the way to the optimum). With it, 0 of the 760 differ (ld_validate_search small 400,
+large 300, huge 60), and the scenes of 25000 points or more score 7.3 values in full on average
+instead of 12.8, plus 7 sampled ones. Hough stage: building.png 55 -> 56 ms (a flat top: 11 values
+in full instead of 14), the 1920x1080 facade 172 -> 112 ms, 24 MP 1158 -> 800 ms (with the hint of
+the first full p, improved_hough.cpp). */
 const size_t kMinPointsForCoarseSearch = 25000;
 const double kMinCoarseRelief = 0.15;
 const double kCoarseStep = 0.5;     // in p

@@ -157,8 +157,9 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
         scoreIndices(in, result.pValues, all, params, acc, result.scores, lines);
     else
     {
-        // The coarse pass's scores, of a quarter of the points, with hints of their own.
-        const detail::HoughInput sample = in.everyNthPoint(detail::kCoarseSampleStep);
+        // The coarse pass's scores, of a quarter of the points or fewer, with hints of their own.
+        const int sampleStep = detail::coarseSampleStep(in.centered.size());
+        const detail::HoughInput sample = in.everyNthPoint(sampleStep);
         std::vector<double> sampleScores(count, std::numeric_limits<double>::quiet_NaN());
         std::vector<std::vector<HoughLine>> sampleLines(count);
         detail::coarseToFineSearch(
@@ -166,11 +167,11 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
             [&](const std::vector<int>& idx) {
                 /* The first p scored in full has no full neighbour for a hint; the sampled N-th
                 line's votes, scaled to all the points, give one. A line of n points has about
-                n / 4 in the sample, and so about a quarter of its votes: 0.75 of that scaled
+                n / step in the sample, and so about that share of its votes: 0.75 of that scaled
                 estimate (0.6 of it with the 0.8 of a hint at the same p) leaves room for the
                 sample's noise. Measured on building.png: its first full p 7.0 -> 3.7 ms. */
                 scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines, [&](int i) {
-                    return 0.75f * detail::kCoarseSampleStep *
+                    return 0.75f * sampleStep *
                            thresholdHint(i, result.pValues, sampleScores, sampleLines, params.maxLines);
                 });
             },

@@ -7,6 +7,8 @@
 //
 //   ld_validate_search small 400    # 320x240 .. 1072x712, seed 12345
 //   ld_validate_search large 300    # 1072x712 .. 1920x1080, seed 777
+//   ld_validate_search huge 40      # 2560x1440 .. 3840x2160, seed 4242 (the sampled coarse
+//                                   # pass's sparser samples of large images)
 //
 // One line per scene, then a summary; the exit code is 1 when any scene differs.
 #include <opencv2/core/utility.hpp>
@@ -31,17 +33,21 @@ struct Scene
     int corner = 0;
 };
 
-Scene drawScene(RNG& rng, int id, bool large)
+enum Set { SMALL, LARGE, HUGE };
+
+Scene drawScene(RNG& rng, int id, Set set)
 {
     static const Size small[] = { Size(640, 480), Size(320, 240), Size(1072, 712), Size(800, 600), Size(480, 640) };
     static const Size big[] = { Size(1072, 712), Size(1280, 720), Size(1600, 1200), Size(1920, 1080), Size(720, 1280) };
+    static const Size huge[] = { Size(2560, 1440), Size(3840, 2160), Size(3000, 2000), Size(2160, 3840), Size(2048, 1536) };
+    const bool large = set != SMALL;
     Scene s;
     s.params.kind = rng.uniform(0, 3);
-    s.params.size = (large ? big : small)[rng.uniform(0, 5)];
+    s.params.size = (set == HUGE ? huge : large ? big : small)[rng.uniform(0, 5)];
     s.params.p = rng.uniform(0.0, 2.9);
     s.params.noiseSigma = rng.uniform(0.0, 3.0);
     s.params.jpegQuality = rng.uniform(0, 2) ? 0 : rng.uniform(60, 95);
-    s.params.seed = (large ? 5000 : 1000) + id;
+    s.params.seed = (set == HUGE ? 9000 : large ? 5000 : 1000) + id;
     s.params.color = rng.uniform(0, 2) != 0;
     s.crop = rng.uniform(0, 3);
     s.corner = rng.uniform(0, 4);
@@ -67,19 +73,20 @@ Mat render(const Scene& s)
 
 int main(int argc, char** argv)
 {
-    if (argc != 3 || (std::strcmp(argv[1], "small") != 0 && std::strcmp(argv[1], "large") != 0) ||
+    if (argc != 3 ||
+        (std::strcmp(argv[1], "small") != 0 && std::strcmp(argv[1], "large") != 0 && std::strcmp(argv[1], "huge") != 0) ||
         std::atoi(argv[2]) <= 0)
     {
-        std::fprintf(stderr, "usage: ld_validate_search small|large COUNT\n");
+        std::fprintf(stderr, "usage: ld_validate_search small|large|huge COUNT\n");
         return 2;
     }
-    const bool large = std::strcmp(argv[1], "large") == 0;
+    const Set set = std::strcmp(argv[1], "huge") == 0 ? HUGE : std::strcmp(argv[1], "large") == 0 ? LARGE : SMALL;
     const int count = std::atoi(argv[2]);
-    RNG rng(large ? 777 : 12345);
+    RNG rng(set == HUGE ? 4242 : set == LARGE ? 777 : 12345);
     int differ = 0, noEdges = 0, scoredTotal = 0, compared = 0;
     for (int id = 0; id < count; ++id)
     {
-        const Scene scene = drawScene(rng, id, large);
+        const Scene scene = drawScene(rng, id, set);
         const Mat image = render(scene);
         std::vector<Point2f> points;
         std::vector<float> orientations;
