@@ -54,12 +54,13 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     CV_PROP_RW double minAngleSep;     //!< min_dif_o, orientation separation of two lines (2 deg)
     CV_PROP_RW double minDistanceSep;  //!< min_dif_d, distance separation of two lines (20 px)
     /** Search of p in the Hough space. true (default): a coarse-to-fine search that ranks the
-    coarse values of p (0.5 apart) by the votes of a quarter of the edge points, then scores about
-    7 of the 31 values of the default grid in full (the others are NaN in HoughResult::scores) and
-    finds the p0 the exhaustive search finds, at a third to a half of its cost. Images where a
-    coarse pass cannot be trusted (fewer than 25000 edge points, or a coarse score curve flatter
-    than 15 %) are voted at every p. Tested against the exhaustive search, the oracle: same p0 and
-    lines on 1000 synthetic scenes (whole and cropped, 320x240 to 1920x1080) and building.png.
+    coarse values of p (0.5 apart) by the votes of a quarter of the edge points (down to an eighth
+    on large images), then scores about 7 of the 31 values of the default grid in full (the others
+    are NaN in HoughResult::scores) and finds the p0 the exhaustive search finds, at a third to a
+    half of its cost. Images where a coarse pass cannot be trusted (fewer than 25000 edge points,
+    or a coarse score curve flatter than 15 %) are voted at every p. Tested against the exhaustive
+    search, the oracle: same p0 and lines on 760 synthetic scenes (whole and cropped, 320x240 to
+    3840x2160) and building.png.
     false: every p of the grid is voted, as the paper's Algorithm 1 does, and the scores are the
     whole curve of Figure 1 (ld_correct --exhaustive-search). */
     CV_PROP_RW bool   fastSearch;
