@@ -112,7 +112,10 @@ INSTANTIATE_TEST_SUITE_P(Scenes, FastSearchOracle,
                                            SearchCase{ SCENE_FACADE, Size(1024, 768), 2.26, 2.0, 0 },
                                            SearchCase{ SCENE_SEGMENTS, Size(640, 480), 2.62, 5.0, 70 },
                                            SearchCase{ SCENE_CHECKERBOARD, Size(800, 600), 2.87, 0.0, 0 },
-                                           SearchCase{ SCENE_SEGMENTS, Size(1024, 768), 2.33, 2.0, 90 }));
+                                           SearchCase{ SCENE_SEGMENTS, Size(1024, 768), 2.33, 2.0, 90 },
+                                           // over 62500 edge points: the coarse pass samples every
+                                           // eighth point (coarseSampleStep)
+                                           SearchCase{ SCENE_FACADE, Size(1920, 1080), 1.23, 2.0, 0 }));
 
 TEST(FastSearchOracle, BuildingPng)
 {
@@ -153,6 +156,35 @@ TEST(FastSearch, FewPointImagesAreSearchedAtEveryP)
     EXPECT_EQ(scoredCount(hf.scores), (int)hf.pValues.size());
     EXPECT_NEAR(hf.p0, 0.1, 1e-9);
     expectSameAsExhaustive(image, "checkerboard quarter");
+}
+
+/* A scene of ld_validate_search's large set (267): the bottom-left third of a facade at p = 2.25,
+the rest flat, 34000 edge points. Its exhaustive curve dips at 2.3 between 2.2 (the best) and 2.5,
+and the way to 2.2 is the plateau rule from the coarse value 2.0 (1.9 % below the best). Ranked
+by sampled scores, 2.0 is 3.1 % below: unless the coarse values near the top by their sampled
+score are scored in full (kSampledMargin in src/hough_search.cpp), the search stops at 2.5. */
+TEST(FastSearch, CoarseValuesNearTheTopAreScoredInFull)
+{
+    SyntheticSceneParams sp;
+    sp.kind = SCENE_FACADE;
+    sp.size = Size(1920, 1080);
+    sp.p = 2.2487255205583461;
+    sp.noiseSigma = 1.3157560614241961;
+    sp.seed = 5267;
+    DivisionModel truth;
+    const Mat full = renderDistortedScene(sp, truth);
+    Mat sorted;
+    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
+    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
+    const Rect corner(0, full.rows - full.rows / 3, full.cols / 3, full.rows / 3);
+    full(corner).copyTo(image(corner));
+    std::vector<Point2f> points;
+    std::vector<float> orientations;
+    detectOrientedEdges(image, points, orientations);
+    ASSERT_GE(points.size(), 25000u);  // the coarse pass runs
+    const HoughResult hf = houghDivisionLines(points, orientations, image.size(), EstimationParams());
+    EXPECT_NEAR(hf.p0, 2.2, 1e-9);
+    expectSameAsExhaustive(image, "facade third at p = 2.25");
 }
 
 TEST(FastSearch, OtherGridsMatchTheExhaustiveSearch)
