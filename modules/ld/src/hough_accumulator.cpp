@@ -12,6 +12,8 @@ namespace {
 const size_t kPad = 8;
 //! Rows bounded together by prepareGroup.
 const int kGroupRows = 8;
+//! Rows from 0 and from 90 degrees that a vote without hint votes first (see vote()).
+const int kPreviewRows = 32;
 } // namespace
 
 /* What voteRange and locateRange share: which sorted points lie in the band of the row of angle
@@ -980,8 +982,7 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     const std::vector<Range> plane = planeBlocks(0, rows);
     for (int attempt = 0;; ++attempt)
     {
-        const int previewRows = 32;
-        if (preview && attempt == 0 && threshold <= 0.f && rows >= 8 * previewRows)
+        if (preview && attempt == 0 && threshold <= 0.f && rows >= 8 * kPreviewRows)
         {
             /* No hint (the first p of a search): the rows from 0 and from 90 degrees, where the
             lines of most photographs gather, are voted first without a threshold, 32 rows each
@@ -992,15 +993,15 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
             17.1 ms (16 or 64 rows: no better). Two whole blocks (a quarter of the rows) instead:
             6.1 and 23 ms, the unthresholded strong rows costing more than the hint saves. */
             const int half = rows / 2;
-            const std::vector<Range> preview = { Range(0, previewRows), Range(half, half + previewRows) };
-            votePlane(keep, 0.f, preview, 0);
+            const std::vector<Range> previewBlocks = { Range(0, kPreviewRows), Range(half, half + kPreviewRows) };
+            votePlane(keep, 0.f, previewBlocks, 0);
             const std::vector<HoughPeak> seen = selectLines(maxLines, minAngleSepDeg, minDistanceSep);
             if ((int)seen.size() == maxLines)
                 threshold = 0.8f * seen.back().votes;
-            std::vector<Range> rest = planeBlocks(previewRows, half);
-            const std::vector<Range> upper = planeBlocks(half + previewRows, rows);
+            std::vector<Range> rest = planeBlocks(kPreviewRows, half);
+            const std::vector<Range> upper = planeBlocks(half + kPreviewRows, rows);
             rest.insert(rest.end(), upper.begin(), upper.end());
-            votePlane(keep, threshold, rest, (int)preview.size());
+            votePlane(keep, threshold, rest, (int)previewBlocks.size());
         }
         else
             votePlane(keep, threshold, plane, 0);

@@ -57,7 +57,7 @@ const double kNeighbourhood = 0.2;  // in p
 const double kPlateau = 0.02;       // relative score
 const double kCandidateMargin = 0.05;
 const int kCandidates = 1;
-const double kSampledMargin = 0.05; // kPlateau and the error of a sampled score (see below)
+const double kSampledMargin = 0.05; // kPlateau and the error of a sampled score (see above)
 
 //! Index of the largest score among the scored ones; the first on ties, as the exhaustive loop.
 int bestScored(const std::vector<double>& scores)

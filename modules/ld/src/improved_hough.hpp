@@ -38,14 +38,16 @@ double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, 
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, HoughAccumulator& acc,
                 std::vector<HoughLine>& lines, float thresholdHint = 0.f, bool preview = true);
 
+/** Which edge points the coarse pass of coarseToFineSearch votes: every fourth, and on images of
+more than 62500 edge points every (points / 12500)-th up to every eighth: some 12500 points or
+more, whose lines have as many points as the quarter of a smaller image's (hough_search.cpp gives
+the errors measured). */
+inline int coarseSampleStep(size_t points) { return std::max(4, std::min(8, (int)(points / 12500))); }
+
 /** Coarse-to-fine search for the best p of the grid: calls @p scoreGridIndices for the indices it
 wants scored (they land in scores / lines) and leaves the rest NaN. Its coarse pass ranks values
 of p by @p coarseScores, which returns, for the indices given, the scores of every
 coarseSampleStep()-th edge point (the search's own estimates: never reported). */
-/** Every fourth point, and on images of more than 62500 edge points every (points / 12500)-th up
-to every eighth: some 12500 points or more, whose lines have as many points as the quarter of a
-smaller image's (hough_search.cpp gives the errors measured). */
-inline int coarseSampleStep(size_t points) { return std::max(4, std::min(8, (int)(points / 12500))); }
 void coarseToFineSearch(const HoughInput& in, const std::vector<double>& grid, const EstimationParams& params,
                         std::vector<double>& scores, std::vector<std::vector<HoughLine>>& lines,
                         const std::function<void(const std::vector<int>&)>& scoreGridIndices,

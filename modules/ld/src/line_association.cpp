@@ -153,7 +153,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
                 cny = sinAngle[i] - mu * ux;
                 cnorm2 = cnx * cnx + cny * cny;
             }
-            // |cross| > sin(max_angle) |n|, squared: no square root (hypot was a fifth of the test).
+            // |cross| > sin(max_angle) |n|, squared: no square root (hypot was a quarter of the association's time in a profile of building.png).
             const double cross = cnx * ny[j] - cny * nx[j];
             if (cross * cross > sinMaxAngle2 * cnorm2)
                 return;

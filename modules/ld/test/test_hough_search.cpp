@@ -37,6 +37,18 @@ Mat render(const SearchCase& c, int seed)
     return renderDistortedScene(sp, truth);
 }
 
+/** @p full with everything but its bottom-left corner (1 / @p fraction of each side) flattened to
+its median grey, as ld_validate_search crops: a few strong lines in one corner. */
+Mat keepBottomLeftCorner(const Mat& full, int fraction)
+{
+    Mat sorted;
+    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
+    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
+    const Rect corner(0, full.rows - full.rows / fraction, full.cols / fraction, full.rows / fraction);
+    full(corner).copyTo(image(corner));
+    return image;
+}
+
 int scoredCount(const std::vector<double>& scores)
 {
     int n = 0;
@@ -140,12 +152,7 @@ TEST(FastSearch, FewPointImagesAreSearchedAtEveryP)
     sp.seed = 1336;
     sp.color = true;
     DivisionModel truth;
-    const Mat full = renderDistortedScene(sp, truth);
-    Mat sorted;
-    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
-    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
-    const Rect corner(0, full.rows - full.rows / 2, full.cols / 2, full.rows / 2);
-    full(corner).copyTo(image(corner));
+    const Mat image = keepBottomLeftCorner(renderDistortedScene(sp, truth), 2);
     std::vector<Point2f> points;
     std::vector<float> orientations;
     detectOrientedEdges(image, points, orientations);
@@ -172,12 +179,7 @@ TEST(FastSearch, CoarseValuesNearTheTopAreScoredInFull)
     sp.noiseSigma = 1.3157560614241961;
     sp.seed = 5267;
     DivisionModel truth;
-    const Mat full = renderDistortedScene(sp, truth);
-    Mat sorted;
-    cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
-    Mat image(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));
-    const Rect corner(0, full.rows - full.rows / 3, full.cols / 3, full.rows / 3);
-    full(corner).copyTo(image(corner));
+    const Mat image = keepBottomLeftCorner(renderDistortedScene(sp, truth), 3);
     std::vector<Point2f> points;
     std::vector<float> orientations;
     detectOrientedEdges(image, points, orientations);
