@@ -13,9 +13,11 @@ namespace detail {
 
 namespace {
 
-/* Stage 1 of a 24 MP photograph fills five fresh image-sized float buffers (96 MB each). Taken
-from malloc, each is mapped in 4 KiB pages on first touch, and in a virtual machine a page fault
-is expensive: a fifth of stage 1's time at 24 MP went to the kernel's fault path (perf). Debian
+/* Stage 1 of a 24 MP photograph fills three fresh image-sized float buffers (96 MB each) and two
+byte ones. Taken from malloc, each is mapped in 4 KiB pages on first touch, and in a virtual
+machine a page fault is expensive: a quarter of a profile of stage 1 at 24 MP was the kernel's
+(page faults and the clearing of pages), and with huge pages stage 1 took 342 ms instead of 412
+(measured when it still had five float buffers). Debian
 enables transparent huge pages on request only (madvise), so this allocator asks for them: 2 MiB
 pages mean 512 times fewer faults. Buffers under kMinBytes, or a Mat over user data, take
 OpenCV's default allocator. The contents and layout of the Mat are those of the default one. */
