@@ -10,7 +10,10 @@
 //   ld_validate_search huge 40      # 2560x1440 .. 3840x2160, seed 4242 (the sampled coarse
 //                                   # pass's sparser samples of large images)
 //
-// One line per scene, then a summary; the exit code is 1 when any scene differs.
+// One line per scene, then a summary; the exit code is 1 when any scene differs. Each line also
+// gives the default search's time; with `time` after the count, only that search runs (no
+// oracle, nothing compared): the total over a set weighs a change of the search's speed on a
+// thousand-odd scenes instead of one benchmark's image.
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ld.hpp>
@@ -73,17 +76,19 @@ Mat render(const Scene& s)
 
 int main(int argc, char** argv)
 {
-    if (argc != 3 ||
+    if (argc < 3 || argc > 4 ||
         (std::strcmp(argv[1], "small") != 0 && std::strcmp(argv[1], "large") != 0 && std::strcmp(argv[1], "huge") != 0) ||
-        std::atoi(argv[2]) <= 0)
+        std::atoi(argv[2]) <= 0 || (argc == 4 && std::strcmp(argv[3], "time") != 0))
     {
-        std::fprintf(stderr, "usage: ld_validate_search small|large|huge COUNT\n");
+        std::fprintf(stderr, "usage: ld_validate_search small|large|huge COUNT [time]\n");
         return 2;
     }
+    const bool timeOnly = argc == 4;
     const Set set = std::strcmp(argv[1], "huge") == 0 ? HUGE : std::strcmp(argv[1], "large") == 0 ? LARGE : SMALL;
     const int count = std::atoi(argv[2]);
     RNG rng(set == HUGE ? 4242 : set == LARGE ? 777 : 12345);
     int differ = 0, noEdges = 0, scoredTotal = 0, compared = 0;
+    double fastMsTotal = 0.0;
     for (int id = 0; id < count; ++id)
     {
         const Scene scene = drawScene(rng, id, set);
@@ -100,8 +105,23 @@ int main(int argc, char** argv)
         EstimationParams exhaustive, fast;
         exhaustive.fastSearch = false;
         fast.fastSearch = true;
-        const HoughResult he = houghDivisionLines(points, orientations, image.size(), exhaustive);
+        const int64 t0 = getTickCount();
         const HoughResult hf = houghDivisionLines(points, orientations, image.size(), fast);
+        const double fastMs = (getTickCount() - t0) * 1000.0 / getTickFrequency();
+        fastMsTotal += fastMs;
+        if (timeOnly)
+        {
+            int scored = 0;
+            for (double v : hf.scores)
+                scored += !std::isnan(v);
+            scoredTotal += scored;
+            std::printf("%d: kind %d %dx%d p %.3f crop %d, %zu edge points: p0 %.1f, %d of %zu scored in %.1f ms\n", id,
+                        scene.params.kind, scene.params.size.width, scene.params.size.height, scene.params.p, scene.crop,
+                        points.size(), hf.p0, scored, hf.scores.size(), fastMs);
+            std::fflush(stdout);
+            continue;
+        }
+        const HoughResult he = houghDivisionLines(points, orientations, image.size(), exhaustive);
         bool sameLines = he.lines.size() == hf.lines.size();
         for (size_t k = 0; sameLines && k < he.lines.size(); ++k)
             sameLines = he.lines[k].angle == hf.lines[k].angle && he.lines[k].distance == hf.lines[k].distance &&
@@ -124,16 +144,23 @@ int main(int argc, char** argv)
         const bool ok = he.p0 == hf.p0 && sameLines && scratchEqual;
         differ += !ok;
         std::printf("%d: kind %d %dx%d p %.3f crop %d, %zu edge points: p0 %.1f (exhaustive %.1f), %s lines, %d of "
-                    "%zu scored, scores %s%s\n",
+                    "%zu scored (%.1f ms), scores %s%s\n",
                     id, scene.params.kind, scene.params.size.width, scene.params.size.height, scene.params.p,
                     scene.crop, points.size(), hf.p0, he.p0, sameLines ? "same" : "DIFFERENT", scored,
-                    hf.scores.size(), scratchEqual ? "equal to votes from scratch" : "DIFFER from votes from scratch",
+                    hf.scores.size(), fastMs, scratchEqual ? "equal to votes from scratch" : "DIFFER from votes from scratch",
                     ok ? "" : "  <-- differs");
         std::fflush(stdout);
     }
     const int scenes = count - noEdges;
+    if (timeOnly)
+    {
+        std::printf("%d scenes (%d without edges skipped): %.1f values of p scored on average; the default search "
+                    "took %.0f ms in all\n",
+                    scenes, noEdges, scenes > 0 ? (double)scoredTotal / scenes : 0.0, fastMsTotal);
+        return 0;
+    }
     std::printf("%d scenes (%d without edges skipped): %d differ from the exhaustive search; %.1f values of p "
-                "scored on average; %d scores compared with votes from scratch\n",
-                scenes, noEdges, differ, scenes > 0 ? (double)scoredTotal / scenes : 0.0, compared);
+                "scored on average; %d scores compared with votes from scratch; the default search took %.0f ms in all\n",
+                scenes, noEdges, differ, scenes > 0 ? (double)scoredTotal / scenes : 0.0, compared, fastMsTotal);
     return differ ? 1 : 0;
 }
