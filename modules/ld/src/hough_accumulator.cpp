@@ -1,6 +1,7 @@
 // Voting plane of the improved Hough transform (Algorithm 1 of the paper) for one value of p.
 #include "hough_accumulator.hpp"
 
+#include <atomic>
 #include <type_traits>
 
 namespace cv {
@@ -920,9 +921,10 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
 
 std::vector<Range> HoughAccumulator::planeBlocks(int firstRow, int endRow) const
 {
-    // Four blocks per thread, taken as they come: the strong lines of a photograph gather in a few
-    // rows (facades: near 0 and 90 degrees), which would leave a thread idle behind the other with
-    // one block each. Blocks of at least 64 rows keep the two extra rows of each under 3%.
+    // Four blocks per thread, the heaviest first (votePlane): the strong lines of a photograph
+    // gather in a few rows (facades: near 0 and 90 degrees), so blocks of equal rows differ in cost
+    // (building.png: 0.12 to 1.96 ms). Blocks of at least 64 rows keep the two extra rows of each under 3%; eight
+    // or sixteen per thread measured slower (those extra rows fall in the heavy rows too).
     const int rows = endRow - firstRow;
     const int blocks = std::max(1, std::min(4 * getNumThreads(), rows / 64));
     std::vector<Range> ranges(blocks);
@@ -931,21 +933,49 @@ std::vector<Range> HoughAccumulator::planeBlocks(int firstRow, int endRow) const
     return ranges;
 }
 
+int HoughAccumulator::pointsInBins(int from, int to) const
+{
+    const int rows = g_.rows;
+    int total = 0;
+    for (int b = from; b < to;)
+    {
+        const int start = ((b % rows) + rows) % rows;
+        const int len = std::min(to - b, rows - start);
+        total += binStart_[start + len] - binStart_[start];
+        b += len;
+    }
+    return total;
+}
+
 void HoughAccumulator::votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker)
 {
     const int count = (int)blocks.size();
     if ((int)workers_.size() < firstWorker + count)
         workers_.resize(firstWorker + count);
-    parallel_for_(Range(0, count), [&](const Range& r) {
-        for (int i = r.start; i < r.end; ++i)
-        {
-            Worker& w = workers_[firstWorker + i];
-            w.keep = keep;
-            w.threshold = threshold;
-            w.pruned = threshold > 0.f;
-            voteBlock(w, blocks[i].start, blocks[i].end);
-        }
-    }, (double)count);
+    /* The blocks in decreasing order of the points their rows' bands hold, each taken by the next
+    free thread: the longest job first, so that the last ones to start are short and the threads end
+    together. cv::parallel_for_ over the blocks themselves (TBB in Debian's OpenCV) gave each thread
+    a contiguous half of them, and the half with the 90-degree lines of a facade finished last.
+    Measured: building.png's Hough stage 52.1 -> 49.5 ms, the 1920x1080 facade's 103 -> 100 ms; the default search over ld_validate_search's first 100 large and 100 small scenes 5415
+    + 4562 -> 5174 + 4337 ms. The order changes no peak: a block's peaks depend on its rows alone. */
+    std::vector<std::pair<int, int>> order(count);
+    for (int i = 0; i < count; ++i)
+        order[i] = { -pointsInBins(blocks[i].start - g_.bandBins - 1, blocks[i].end + g_.bandBins + 1), i };
+    std::sort(order.begin(), order.end());
+    std::atomic<int> next(0);
+    const int tasks = std::max(1, std::min(count, getNumThreads()));
+    parallel_for_(Range(0, tasks), [&](const Range& r) {
+        for (int t = r.start; t < r.end; ++t)
+            for (int k; (k = next.fetch_add(1)) < count;)
+            {
+                const int i = order[k].second;
+                Worker& w = workers_[firstWorker + i];
+                w.keep = keep;
+                w.threshold = threshold;
+                w.pruned = threshold > 0.f;
+                voteBlock(w, blocks[i].start, blocks[i].end);
+            }
+    }, (double)tasks);
     if (firstWorker == 0)
         peaks_.clear();
     for (int i = 0; i < count; ++i)

@@ -128,6 +128,8 @@ private:
                       bool nextFlipped, int lo, int hi) const;
     //! Rows firstRow .. endRow - 1 in blocks voted in parallel (votePlane).
     std::vector<Range> planeBlocks(int firstRow, int endRow) const;
+    //! Sorted points in the angle bins from .. to - 1, wrapped modulo the rows.
+    int pointsInBins(int from, int to) const;
     //! Votes @p blocks (ranges of rows) with workers firstWorker, ... and collects their peaks
     //! into peaks_: after those of the workers before firstWorker, which are kept.
     void votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker);

@@ -104,7 +104,12 @@ line of grid index i very likely passes (HoughAccumulator::vote). It changes lit
 (a rendered 24 MP facade: 746, then 451 at 1.5 of p further); 0 when no neighbour has N lines.
 A hint too high costs a second vote at half of it, too low exact votes that a higher one skips
 (prepareGroup keeps fewer points): 0.8 and 0.6 measured best among 0.45 to 0.95 on building.png
-and rendered 0.76 to 8 MP scenes (0.45 and 0.3 before the row groups: 25 % slower with them). */
+and rendered 0.76 to 8 MP scenes (0.45 and 0.3 before the row groups: 25 % slower with them).
+Since the sampled coarse pass the climb's first full neighbours are often 0.2 away, where a sharp
+peak's N-th line falls by more than a fifth (the 1920x1080 benchmark facade: 434 at p = 1.2, 338
+at 1.4, a second vote costing 11 ms), so 0.85 at 0.1 and 0.7 at 0.2: the default search over
+ld_validate_search's first 100 large and 100 small scenes 5525 + 4645 -> 5415 + 4562 ms, the
+benchmark facade's Hough stage 117 -> 103 ms, building.png 53.9 -> 52.5 ms. */
 float thresholdHint(int i, const std::vector<double>& grid, const std::vector<double>& scores,
                     const std::vector<std::vector<HoughLine>>& lines, int maxLines)
 {
@@ -114,7 +119,8 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
             nearest = j;
     if (nearest < 0 || (int)lines[nearest].size() < maxLines)
         return 0.f;
-    const double factor = std::abs(grid[nearest] - grid[i]) <= 0.25 ? 0.8 : 0.6;
+    const double distance = std::abs(grid[nearest] - grid[i]);
+    const double factor = distance <= 0.15 ? 0.85 : distance <= 0.25 ? 0.7 : 0.6;
     return (float)(factor * lines[nearest].back().votes);
 }
 
