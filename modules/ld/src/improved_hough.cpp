@@ -2,6 +2,8 @@
 #include "hough_accumulator.hpp"
 #include "improved_hough.hpp"
 
+#include <memory>
+
 
 namespace cv {
 namespace ld {
@@ -124,20 +126,91 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
     return (float)(factor * lines[nearest].back().votes);
 }
 
-/** Scores the given indices of the p grid, one p after the other: each vote spreads its rows over
-the threads (HoughAccumulator), which balances the load whatever the number of p (the cost of a
-p grows with p), lets one accumulator's buffers serve every p, and gives each p the threshold
-hint of the nearest p scored before it. */
+/** Accumulators for the values of p voted at once (scoreIndices), one per thread, made as needed:
+their buffers serve from one p to the next. */
+class AccumulatorPool
+{
+public:
+    explicit AccumulatorPool(const detail::HoughGeometry& geometry) : geometry_(geometry) {}
+    detail::HoughAccumulator& operator[](size_t k)
+    {
+        while (pool_.size() <= k)
+            pool_.emplace_back(new detail::HoughAccumulator(geometry_));
+        return *pool_[k];
+    }
+
+private:
+    const detail::HoughGeometry& geometry_;
+    std::vector<std::unique_ptr<detail::HoughAccumulator>> pool_;
+};
+
+/** Scores the given indices of the p grid, each p with the threshold hint of the nearest p scored
+before it. With several threads, the indices go in waves of one p per thread, each p voted on one
+thread (the rows of a vote in one block after the other): one p a thread keeps every core busy to
+the end of the wave, where a vote spread over the threads waits at every p for its slowest block
+of rows and pays the hand-over of its stages. A wave takes the indices nearest to the values
+scored before it, so that its hints are as good as one p after the other would give them (the
+coarse pass's seven values: the middle one first, on every thread, then pairs outwards; a climb's
+two neighbours of its centre together); with nothing scored yet, the middle index goes alone. The
+scores and lines do not depend on the order, only the time does. */
 void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
-                  const EstimationParams& params, detail::HoughAccumulator& acc, std::vector<double>& scores,
+                  const EstimationParams& params, AccumulatorPool& accumulators, std::vector<double>& scores,
                   std::vector<std::vector<HoughLine>>& lines, const std::function<float(int)>& fallbackHint = nullptr)
 {
-    for (int i : indices)
+    const int threads = std::max(1, getNumThreads());
+    std::vector<int> todo = indices;
+    while (!todo.empty())
     {
-        float hint = thresholdHint(i, grid, scores, lines, params.maxLines);
-        if (hint <= 0.f && fallbackHint)
-            hint = fallbackHint(i);
-        scores[i] = detail::scoreAtP(in, grid[i], params, acc, lines[i], hint);
+        // Distance of each index to the nearest scored one (INT_MAX: none yet).
+        std::vector<std::pair<int, int>> byDistance;
+        for (int i : todo)
+        {
+            int d = std::numeric_limits<int>::max();
+            for (int j = 0; j < (int)grid.size(); ++j)
+                if (!std::isnan(scores[j]))
+                    d = std::min(d, std::abs(j - i));
+            byDistance.push_back({ d, i });
+        }
+        std::vector<int> wave;
+        if (byDistance[0].first == std::numeric_limits<int>::max() && todo.size() > 1)
+        {
+            std::vector<int> sorted = todo;
+            std::sort(sorted.begin(), sorted.end());
+            wave.push_back(sorted[sorted.size() / 2]);
+        }
+        else
+        {
+            std::stable_sort(byDistance.begin(), byDistance.end());
+            for (size_t k = 0; k < byDistance.size() && (int)wave.size() < threads; ++k)
+                wave.push_back(byDistance[k].second);
+        }
+        std::vector<float> hints(wave.size());
+        for (size_t k = 0; k < wave.size(); ++k)
+        {
+            hints[k] = thresholdHint(wave[k], grid, scores, lines, params.maxLines);
+            if (hints[k] <= 0.f && fallbackHint)
+                hints[k] = fallbackHint(wave[k]);
+        }
+        std::vector<double> waveScores(wave.size());
+        std::vector<std::vector<HoughLine>> waveLines(wave.size());
+        for (size_t k = 0; k < wave.size(); ++k)
+            accumulators[k];  // made here, not in the parallel loop
+        auto vote = [&](size_t k) {
+            waveScores[k] = detail::scoreAtP(in, grid[wave[k]], params, accumulators[k], waveLines[k], hints[k]);
+        };
+        if (wave.size() == 1)
+            vote(0);
+        else
+            parallel_for_(Range(0, (int)wave.size()), [&](const Range& r) {
+                for (int k = r.start; k < r.end; ++k)
+                    vote((size_t)k);
+            }, (double)wave.size());
+        for (size_t k = 0; k < wave.size(); ++k)
+        {
+            scores[wave[k]] = waveScores[k];
+            lines[wave[k]] = std::move(waveLines[k]);
+            todo.erase(std::find(todo.begin(), todo.end(), wave[k]));
+        }
     }
 }
 
@@ -158,7 +231,7 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
     for (int i = 0; i < count; ++i)
         all[i] = i;
     const detail::HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
-    detail::HoughAccumulator acc(geometry);
+    AccumulatorPool acc(geometry);
     if (!params.fastSearch)
         scoreIndices(in, result.pValues, all, params, acc, result.scores, lines);
     else
