@@ -211,6 +211,30 @@ inline float parabolaVertex(float behind, float m, float ahead)
 
 enum : uchar { NOT_EDGE = 0, CANDIDATE = 1, EDGE = 2 };
 
+/* The image-sized buffers of one call: the gradient, its norm and the pixel states. A thread keeps
+them for its next call when they take at most kKeptScratchBytes (13 bytes a pixel: images up to
+2.5 MP, 1920x1080 included), so that estimating frame after frame, or a batch of photographs of
+one size, reuses memory already mapped: freed, glibc returns buffers of this size to the system,
+and mapping them again (page faults, pages cleared by the kernel) cost building.png's stage 1
+2.5 ms of its 10.4 inside an estimate. Larger images release theirs at the end of the call, so a
+thread holds 32 MiB at most. */
+const size_t kKeptScratchBytes = size_t(32) << 20;
+
+struct EdgeScratch
+{
+    Mat gx, gy, norm, state;
+    void create(Size size)
+    {
+        for (Mat* m : { &gx, &gy, &norm })
+            if (m->size() != size)
+                *m = detail::largeBuffer(size, CV_32F);
+        if (state.size() != size)
+            state = detail::largeBuffer(size, CV_8U);
+    }
+};
+
+thread_local EdgeScratch keptScratch;
+
 } // namespace
 
 void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orientations, double sigma,
@@ -243,8 +267,13 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     const float a = (float)((2.0 - std::sqrt(2.0)) / 2.0), b = (float)(std::sqrt(2.0) - 1.0);
     const Matx13f smoothing(a, b, a);
     const Matx13f difference(-0.5f, 0.f, 0.5f);
-    Mat gx = detail::largeBuffer(gray.size(), CV_32F), gy = detail::largeBuffer(gray.size(), CV_32F),
-        norm = detail::largeBuffer(gray.size(), CV_32F);
+    const bool keep = (size_t)gray.total() * (3 * sizeof(float) + 1) <= kKeptScratchBytes;
+    EdgeScratch localScratch;
+    if (!keep)
+        keptScratch = EdgeScratch();  // a large image: the kept buffers would only add to its memory
+    EdgeScratch& scratch = keep ? keptScratch : localScratch;
+    scratch.create(gray.size());
+    Mat gx = scratch.gx, gy = scratch.gy, norm = scratch.norm;
     // Stripes of 64 rows keep a stripe's float rows and smoothed rows (with their margins) in the
     // last-level cache at 6000 pixels a row.
     const int filterRows = 64;
@@ -287,7 +316,7 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     // pixel distance (finer than the usual 4-sector quantisation). The > / >= pair keeps exactly
     // one pixel on a two-pixel plateau. The strong pixels found seed the hysteresis, in stripes
     // of rows so that no pass over the whole image is needed to find them.
-    Mat state = detail::largeBuffer(Size(w, h), CV_8U);
+    Mat state = scratch.state;
     state.setTo(Scalar(NOT_EDGE));
     const int stripes = std::max(1, std::min(getNumThreads() * 4, (h - 2) / 16));
     std::vector<std::vector<Point>> seeds(stripes);
