@@ -37,6 +37,17 @@ else()
   set(LD_LIBRARY_TYPE STATIC)
 endif()
 add_library(ld ${LD_LIBRARY_TYPE} ${LD_SOURCES} ${LD_HEADERS})
+
+# The Hough voting kernels compiled a second time for SSE4.1, chosen at run time on processors
+# that have it (src/hough_accumulator_sse41.cpp): x86 with GCC or Clang.
+option(LD_SSE41_KERNELS "Also build the Hough kernels for SSE4.1 (x86), chosen at run time" ON)
+set(LD_HAVE_SSE41_KERNELS OFF)
+if(LD_SSE41_KERNELS AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$"
+   AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set(LD_HAVE_SSE41_KERNELS ON)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hough_accumulator_sse41.cpp
+                              PROPERTIES COMPILE_DEFINITIONS LD_WITH_SSE41_KERNELS=1)
+endif()
 add_library(ld::ld ALIAS ld)
 set_target_properties(ld PROPERTIES OUTPUT_NAME opencv_ld VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_include_directories(ld
@@ -50,12 +61,27 @@ endif()
 if(LD_BUILD_TESTS)
   file(GLOB LD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(ld_test_module ${LD_TEST_SOURCES})
-  target_include_directories(ld_test_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  # test_hough_kernels.cpp builds both voting kernels through the library's internal header
+  target_include_directories(ld_test_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test ${CMAKE_CURRENT_SOURCE_DIR}/src)
   # test_data.hpp resolves a relative LD_TEST_DATA (CI: ../shared/data) against the project root
   target_compile_definitions(ld_test_module PRIVATE LD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(ld_test_module PRIVATE ld opencv_imgcodecs GTest::gtest)
   include(GoogleTest)
   gtest_discover_tests(ld_test_module DISCOVERY_TIMEOUT 60)
+  # The same tests of the Hough stage on the baseline kernels, as a processor without SSE4.1 runs
+  # them (OpenCV then reports no SSE4.1 to HoughAccumulator::create).
+  add_test(NAME hough_baseline_kernels COMMAND ld_test_module --gtest_filter=*Hough*:*FastSearch*)
+  set_tests_properties(hough_baseline_kernels PROPERTIES ENVIRONMENT "OPENCV_CPU_DISABLE=SSE4.1" TIMEOUT 600)
+  if(LD_HAVE_SSE41_KERNELS)
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+      add_test(NAME hough_sse41_isolated
+               COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test/check_sse41_isolation.py
+                       $<TARGET_OBJECTS:ld>
+               COMMAND_EXPAND_LISTS)
+      set_tests_properties(hough_sse41_isolated PROPERTIES SKIP_RETURN_CODE 77)
+    endif()
+  endif()
 endif()
 
 if(LD_BUILD_PERF AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perf/CMakeLists.txt)

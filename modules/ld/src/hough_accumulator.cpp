@@ -1,12 +1,54 @@
 // Voting plane of the improved Hough transform (Algorithm 1 of the paper) for one value of p.
+//
+// This file is compiled twice: once for the baseline instruction set (namespace
+// detail::baseline), and by hough_accumulator_sse41.cpp for SSE4.1 (detail::sse41), which defines
+// LD_SIMD_NAMESPACE and LD_SIMD_VARIANT and sets up the instruction set before including it.
+#ifndef LD_SIMD_VARIANT
 #include "hough_accumulator.hpp"
 
 #include <atomic>
 #include <type_traits>
+#define LD_SIMD_NAMESPACE baseline
+#endif
+#include <opencv2/core/hal/intrin.hpp>
 
 namespace cv {
 namespace ld {
 namespace detail {
+
+#ifndef LD_SIMD_VARIANT
+HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double maxAngleDeg)
+    : angleStep(angleStepDeg * CV_PI / 180.0), distanceStep(distanceStep_), maxAngle(maxAngleDeg * CV_PI / 180.0)
+{
+    rows = std::max(1, (int)std::lround(180.0 / angleStepDeg));
+    // Re-derive the step so the rows tile [0, pi) exactly and the wrap to row 0 is seamless.
+    angleStep = CV_PI / rows;
+    bandBins = (int)std::ceil(maxAngle / angleStep) + 1;
+    cosTable.resize(rows);
+    sinTable.resize(rows);
+    for (int r = 0; r < rows; ++r)
+    {
+        cosTable[r] = (float)std::cos(r * angleStep);
+        sinTable[r] = (float)std::sin(r * angleStep);
+    }
+}
+
+HoughAccumulator::~HoughAccumulator() = default;
+
+std::unique_ptr<HoughAccumulator> HoughAccumulator::create(const HoughGeometry& geometry)
+{
+    /* SSE4.1 has the instructions the vector loops below otherwise emulate (floor, minimum and
+    maximum of 32-bit integers, blends, lane extraction): measured, the Hough stage of building.png
+    45.9 -> 43.4 ms, of the 1920x1080 facade 97.5 -> 89.8 ms. cv::checkHardwareSupport honours
+    OPENCV_CPU_DISABLE=SSE4_1, which the tests use to run the baseline kernels. */
+    if (checkHardwareSupport(CV_CPU_SSE4_1))
+        if (std::unique_ptr<HoughAccumulator> fast = sse41::createHoughAccumulator(geometry))
+            return fast;
+    return baseline::createHoughAccumulator(geometry);
+}
+#endif
+
+namespace LD_SIMD_NAMESPACE {
 
 namespace {
 //! Entries past the last point in the sorted arrays, so that vector loops read whole registers.
@@ -17,10 +59,223 @@ const int kGroupRows = 8;
 const int kPreviewRows = 32;
 } // namespace
 
+/* atan(t) on |t| <= tan(pi/8) as t + t^3 P(t^2). The coefficients are a minimax fit made for ld
+(Lawson iterations on 4000 Chebyshev nodes); the fit errs by 5e-9 rad and float evaluation by
+2.3e-8, so the folded angle below is within 1e-7 rad of atan2 (under one float ulp of pi): a point
+changes its Hough bin only when it lies within that of a bin boundary. */
+const float kAtanC0 = -0.333327562f, kAtanC1 = 0.199718788f, kAtanC2 = -0.138244525f, kAtanC3 = 0.0790259019f;
+const float kTanPi8 = 0.414213562f;
+
+/** atan2(y, x) folded into [0, pi) (a line's orientation) by a polynomial, for the voting: the
+C library's atan2 costs more than the whole correction of a point. Branch-free, so that the SIMD
+version below computes the same values lane by lane. */
+inline float foldedAtan2Poly(float y, float x)
+{
+    const float pi = (float)CV_PI, halfPi = (float)(CV_PI / 2), quarterPi = (float)(CV_PI / 4);
+    if (y < 0.f) { x = -x; y = -y; }          // the same line: angle + pi
+    const float ax = std::abs(x);
+    const float mn = std::min(ax, y), mx = std::max(ax, y);
+    // atan(mn / mx) in [0, pi/4]; above tan(pi/8), atan(t) = pi/4 + atan((t - 1) / (t + 1)).
+    const bool big = mn > kTanPi8 * mx;
+    const float num = big ? mn - mx : mn, den = big ? mn + mx : mx;
+    const float t = den > 0.f ? num / den : 0.f;
+    const float z = t * t;
+    float a = t + t * z * (kAtanC0 + z * (kAtanC1 + z * (kAtanC2 + z * kAtanC3)));
+    if (big) a = a + quarterPi;
+    if (y > ax) a = halfPi - a;
+    if (x < 0.f) a = pi - a;
+    if (a >= pi) a = a - pi;
+    return a;
+}
+
+#if CV_SIMD128
+inline v_float32x4 foldedAtan2Poly(v_float32x4 y, v_float32x4 x)
+{
+    const v_float32x4 zero = v_setzero_f32();
+    const v_float32x4 pi = v_setall_f32((float)CV_PI), halfPi = v_setall_f32((float)(CV_PI / 2));
+    const v_float32x4 quarterPi = v_setall_f32((float)(CV_PI / 4));
+    const v_float32x4 neg = y < zero;
+    x = v_select(neg, zero - x, x);
+    y = v_select(neg, zero - y, y);
+    const v_float32x4 ax = v_abs(x);
+    const v_float32x4 mn = v_min(ax, y), mx = v_max(ax, y);
+    const v_float32x4 big = mn > v_setall_f32(kTanPi8) * mx;
+    const v_float32x4 num = v_select(big, mn - mx, mn), den = v_select(big, mn + mx, mx);
+    const v_float32x4 t = v_select(den > zero, num / den, zero);
+    const v_float32x4 z = t * t;
+    v_float32x4 poly = v_setall_f32(kAtanC2) + z * v_setall_f32(kAtanC3);
+    poly = v_setall_f32(kAtanC1) + z * poly;
+    poly = v_setall_f32(kAtanC0) + z * poly;
+    v_float32x4 a = t + t * z * poly;
+    a = v_select(big, a + quarterPi, a);
+    a = v_select(y > ax, halfPi - a, a);
+    a = v_select(x < zero, pi - a, a);
+    a = v_select(a >= pi, a - pi, a);
+    return a;
+}
+#endif
+
+/** The voting's correction for a one-parameter model (k2 = 0) of the points [begin, end): the
+positions h = u / (1 + k1 r^2) and the corrected normal orientations, folded into [0, pi) by
+foldedAtan2Poly. @p out's arrays must hold them. Returns the largest squared corrected radius
+among them.
+
+The orientation is the paper's Update_orientation: a radial map x -> c + g(r)(x - c) has Jacobian
+g I + (g'/r) u u^T (u = x - c), so the tangent t of an edge becomes t + mu u with
+mu = (g' / (r g)) (u . t) = -(2 k1 + 4 k2 r^2) g (u . t); the corrected normal is that tangent
+turned by -90 degrees (detail::associate tests the same normal). */
+inline float correctRangeForVoting(const CenteredEdges& in, double k1, size_t begin, size_t end, CorrectedEdges& out)
+{
+    const float fk1 = (float)k1;
+    const float mk = -(2.f * fk1); // -(2 k1 + 4 k2 r^2) with k2 = 0
+    const float* ux = in.ux.data();
+    const float* uy = in.uy.data();
+    const float* nx = in.nx.data();
+    const float* ny = in.ny.data();
+    float* ox = out.x.data();
+    float* oy = out.y.data();
+    float* oa = out.angle.data();
+    float maxR2 = 0.f;
+    size_t i = begin;
+#if CV_SIMD128
+    const v_float32x4 one = v_setall_f32(1.f), vk1 = v_setall_f32(fk1), vmk = v_setall_f32(mk);
+    v_float32x4 vmax = v_setzero_f32();
+    for (; i + 4 <= end; i += 4)
+    {
+        const v_float32x4 x = v_load(ux + i), y = v_load(uy + i), cx = v_load(nx + i), cy = v_load(ny + i);
+        const v_float32x4 r2 = x * x + y * y;
+        const v_float32x4 g = one / (one + vk1 * r2);
+        const v_float32x4 hx = x * g, hy = y * g;
+        v_store(ox + i, hx);
+        v_store(oy + i, hy);
+        vmax = v_max(vmax, hx * hx + hy * hy);
+        const v_float32x4 ut = cx * y - cy * x; // -ux ny + uy nx, the same two roundings
+        const v_float32x4 mu = vmk * g * ut;
+        v_store(oa + i, foldedAtan2Poly(cy - mu * x, cx + mu * y));
+    }
+    maxR2 = v_reduce_max(vmax);
+#endif
+    for (; i < end; ++i)
+    {
+        const float x = ux[i], y = uy[i];
+        const float r2 = x * x + y * y;
+        const float g = 1.f / (1.f + fk1 * r2);
+        const float hx = x * g, hy = y * g;
+        ox[i] = hx;
+        oy[i] = hy;
+        maxR2 = std::max(maxR2, hx * hx + hy * hy);
+        const float ut = -x * ny[i] + y * nx[i];
+        const float mu = mk * g * ut;
+        oa[i] = foldedAtan2Poly(ny[i] - mu * x, nx[i] + mu * y);
+    }
+    return maxR2;
+}
+
+//! The HoughAccumulator of this file's instruction set (see the top of the file).
+class HoughAccumulatorImpl final : public HoughAccumulator
+{
+public:
+    explicit HoughAccumulatorImpl(const HoughGeometry& geometry);
+
+    /** Corrects @p edges with the one-parameter model k1 about their centre, votes them and
+    returns the summed votes of the @p maxLines best local maxima that are not within
+    (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them, strongest first.
+
+    @p thresholdHint, when positive, is a guess of votes the N-th line will have at least (from a
+    neighbouring p): the vote then skips the exact votes of the cells that cannot reach it, and if
+    the guess proves wrong the plane is voted again without it. Without a hint, @p preview lets
+    the vote find one itself from a few rows voted first; false votes the whole plane without a
+    threshold, the reference the others are tested against. The lines do not depend on either,
+    only the time does. */
+    double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
+                std::vector<HoughPeak>& lines, float thresholdHint, bool preview) override;
+
+    int rows() const override { return g_.rows; }
+    int fallbacks() const override { return fallbacks_; }
+    double angleOfRow(int row) const override { return row * g_.angleStep; }
+    double distanceOfCell(int cell) const override { return (cell - halfCells_) * g_.distanceStep; }
+
+private:
+    //! What one block of rows needs: its three rows, the peaks found in it, and the buffers of
+    //! the bounded vote (voteRow).
+    struct Worker
+    {
+        std::vector<float> rowStorage;  // three rows of stride_, all zero between votes
+        std::vector<HoughPeak> peaks;
+        size_t keep = 0;                // peaks kept by the pruning of addPeak
+        float threshold = 0.f;          // weakest peak still collected
+        bool pruned = false;            // some peak was dropped or not collected
+        std::vector<ushort> counts;         // per cell: points whose nearest cell it is
+        std::vector<int> counts32;          // the same for bands of more than 65535 points
+        std::vector<uchar> reach;           // per cell: its bound reaches the threshold
+        std::vector<uchar> hot;             // per cell: a cell within 2 may reach the threshold
+        std::vector<int> pairCell;          // per point of the band: its cell, or deadCell()
+        std::vector<float> pairFrac;        // and its position within the cell
+        // The row group being voted (prepareGroup): its first row, or -1, and the points of its
+        // bands that may vote for a cell able to reach the threshold, by local angle bin.
+        int groupFirst = -1;
+        bool grouped = false;               // false: the group's rows are voted as single rows
+        std::vector<float> gx, gy, gangle;  // the points kept, in the order of the sorted arrays
+        std::vector<int> gBinStart;         // local bin j (global first - bandBins + j) starts here
+        std::vector<int> gLo, gHi;          // per point of the group's bands: the cells it may touch
+        std::vector<int> coverDiff;         // per cell: +1 where an interval starts, -1 past its end
+        std::vector<int> reachPrefix;       // cells below a cell that may reach the threshold
+    };
+
+    float correctAndSort(const CenteredEdges& edges, double k1);
+    void voteBlock(Worker& w, int firstRow, int endRow) const;
+    void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
+    void prepareGroup(Worker& w, int firstRow) const;
+    struct RowBand;       // the band of one row: which points, where along the row
+    struct RowBandLanes;  // the same four points at a time
+    RowBand rowBand(int row) const;
+    void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
+                   float* plane, int& lo, int& hi) const;
+    template <typename Count>
+    int locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa, int begin, int end,
+                    const RowBand& band, int m, int& lo, int& hi) const;
+    void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
+                     const RowBand& band, float* plane, int& lo, int& hi) const;
+    template <typename Count>
+    void markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const;
+    void voteHot(Worker& w, int pairs, float* plane) const;
+    //! A cell in the padding of a row, never hot: where the lanes of points outside the band go.
+    int deadCell() const { return cells_ + 2; }
+    static void addPeak(Worker& w, float v, int row, int cell);
+    void collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
+                      bool nextFlipped, int lo, int hi) const;
+    //! Rows firstRow .. endRow - 1 in blocks voted in parallel (votePlane).
+    std::vector<Range> planeBlocks(int firstRow, int endRow) const;
+    //! Sorted points in the angle bins from .. to - 1, wrapped modulo the rows.
+    int pointsInBins(int from, int to) const;
+    //! Votes @p blocks (ranges of rows) with workers firstWorker, ... and collects their peaks
+    //! into peaks_: after those of the workers before firstWorker, which are kept.
+    void votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker);
+    std::vector<HoughPeak> selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep);
+
+    const HoughGeometry& g_;
+    int halfCells_ = 0;
+    int cells_ = 0;
+    int stride_ = 0;              // floats per row: cells_ and a padding for deadCell()
+    int fallbacks_ = 0;           // votes done again in full (see vote())
+
+    CorrectedEdges corrected_;
+    std::vector<int> bin_;
+    // points sorted by angle bin: bin b holds [binStart_[b], binStart_[b+1])
+    std::vector<int> binStart_;
+    int maxBand_ = 0;                // most points in the band of one row
+    std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
+    std::vector<float> sx_, sy_, sangle_;
+    std::vector<Worker> workers_;
+    int activeWorkers_ = 0;
+    std::vector<HoughPeak> peaks_;  // every worker's, for the selection
+};
+
+
 /* What voteRange and locateRange share: which sorted points lie in the band of the row of angle
 beta, and where they fall along the row, in cells. Both take them from here, so that the bounded
 vote locates exactly the points and positions the full vote votes. */
-struct HoughAccumulator::RowBand
+struct HoughAccumulatorImpl::RowBand
 {
     float c, s, beta;
     float maxAngle;   // with a margin of 1e-6 for the rounding of the angles
@@ -41,7 +296,7 @@ struct HoughAccumulator::RowBand
 
 #if CV_SIMD128
 //! RowBand four points at a time, with the same float operations.
-struct HoughAccumulator::RowBandLanes
+struct HoughAccumulatorImpl::RowBandLanes
 {
     explicit RowBandLanes(const RowBand& b)
         : vc(v_setall_f32(b.c)), vs(v_setall_f32(b.s)), vbeta(v_setall_f32(b.beta)),
@@ -76,7 +331,7 @@ struct HoughAccumulator::RowBandLanes
 };
 #endif
 
-HoughAccumulator::RowBand HoughAccumulator::rowBand(int row) const
+HoughAccumulatorImpl::RowBand HoughAccumulatorImpl::rowBand(int row) const
 {
     RowBand b;
     b.c = g_.cosTable[row];
@@ -90,29 +345,13 @@ HoughAccumulator::RowBand HoughAccumulator::rowBand(int row) const
     return b;
 }
 
-HoughGeometry::HoughGeometry(double angleStepDeg, double distanceStep_, double maxAngleDeg)
-    : angleStep(angleStepDeg * CV_PI / 180.0), distanceStep(distanceStep_), maxAngle(maxAngleDeg * CV_PI / 180.0)
-{
-    rows = std::max(1, (int)std::lround(180.0 / angleStepDeg));
-    // Re-derive the step so the rows tile [0, pi) exactly and the wrap to row 0 is seamless.
-    angleStep = CV_PI / rows;
-    bandBins = (int)std::ceil(maxAngle / angleStep) + 1;
-    cosTable.resize(rows);
-    sinTable.resize(rows);
-    for (int r = 0; r < rows; ++r)
-    {
-        cosTable[r] = (float)std::cos(r * angleStep);
-        sinTable[r] = (float)std::sin(r * angleStep);
-    }
-}
-
-HoughAccumulator::HoughAccumulator(const HoughGeometry& geometry) : g_(geometry) {}
+HoughAccumulatorImpl::HoughAccumulatorImpl(const HoughGeometry& geometry) : g_(geometry) {}
 
 /* The points corrected with k1 and sorted by angle bin (a counting sort, stable: within a bin
 the points keep their order), in stripes of points done in parallel: each stripe counts its own
 bins, takes its offsets in each bin after the stripes before it, and places its points there,
 which is the order of the serial sort. Returns the largest corrected radius. */
-float HoughAccumulator::correctAndSort(const CenteredEdges& edges, double k1)
+float HoughAccumulatorImpl::correctAndSort(const CenteredEdges& edges, double k1)
 {
     const size_t n = edges.size();
     const int rows = g_.rows;
@@ -213,7 +452,7 @@ first and adding them in a second loop measured 7% slower than this. */
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-slp-vectorize")))
 #endif
-void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
+void HoughAccumulatorImpl::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
                                  const RowBand& band, float* plane, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
@@ -294,7 +533,7 @@ void HoughAccumulator::voteRange(const float* sx, const float* sy, const float* 
 voteRange computes them), stored in point order, and the count of points per nearest cell. A
 lane outside the band stores deadCell() and adds 0 to its count. */
 template <typename Count>
-int HoughAccumulator::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
+int HoughAccumulatorImpl::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
                                   int begin, int end, const RowBand& band, int m, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
@@ -357,7 +596,7 @@ threshold is lowered by the rounding the float sums of the exact votes can accum
 1.2e-7 per term, at most `pairs` terms) and by 1e-3. hot[d] says that one of d - 2 ... d + 2 may
 reach it: the points of nearest cell d must then vote exactly. The counts are cleared. */
 template <typename Count>
-void HoughAccumulator::markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const
+void HoughAccumulatorImpl::markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const
 {
     uchar* reach = w.reach.data();
     uchar* hot = w.hot.data();
@@ -435,7 +674,7 @@ stay below their bound, hence below the threshold. */
 #if defined(__GNUC__) && !defined(__clang__)
 __attribute__((optimize("no-tree-slp-vectorize")))
 #endif
-void HoughAccumulator::voteHot(Worker& w, int pairs, float* plane) const
+void HoughAccumulatorImpl::voteHot(Worker& w, int pairs, float* plane) const
 {
     const int* pd = w.pairCell.data();
     const float* pf = w.pairFrac.data();
@@ -493,7 +732,7 @@ void HoughAccumulator::voteHot(Worker& w, int pairs, float* plane) const
 /* The bounded vote of one row over the points of @p runs (ranges of the arrays sx, sy, sa, in the
 order Algorithm 1 meets them): locate them, mark the cells that may reach the threshold, vote
 exactly for those. */
-void HoughAccumulator::boundedVote(Worker& w, const float* sx, const float* sy, const float* sa,
+void HoughAccumulatorImpl::boundedVote(Worker& w, const float* sx, const float* sy, const float* sa,
                                    const int (*runs)[2], int nruns, const RowBand& band, float* plane, int& lo,
                                    int& hi) const
 {
@@ -528,7 +767,7 @@ their weights (five divisions) and additions are skipped, at the cost of a first
 locates them (locateRange, markHot). Measured on building.png: a fifth to a third of the points
 of a row vote exactly. The rows of a group (prepareGroup) see only the points of their bands
 that may vote for a cell able to reach the threshold in one of the group's rows. */
-void HoughAccumulator::voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const
+void HoughAccumulatorImpl::voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const
 {
     const RowBand rb = rowBand(row);
     // The bins row - bandBins ... row + bandBins in that order, wrapped: at most three runs of
@@ -585,7 +824,7 @@ for bit (FastSearch tests compare with votes from scratch). Measured: building.p
 cell loops of markHot and collectPeaks shrink with the rows' ranges (a fifth of the Hough time
 before, about 5 % after), and the Hough stage takes 58 ms instead of 91 ms; 24 MP 1.48 s instead of 2.30 s. Groups of 4 rows bound more tightly but cost more passes
 (building.png: 86 ms), 16 rows loosely (1920x1080: no faster than 8). */
-void HoughAccumulator::prepareGroup(Worker& w, int first) const
+void HoughAccumulatorImpl::prepareGroup(Worker& w, int first) const
 {
     w.groupFirst = first;
     w.grouped = false;
@@ -778,7 +1017,7 @@ inline bool stronger(const HoughPeak& a, const HoughPeak& b)
 
 } // namespace
 
-void HoughAccumulator::addPeak(Worker& w, float v, int row, int cell)
+void HoughAccumulatorImpl::addPeak(Worker& w, float v, int row, int cell)
 {
     w.peaks.push_back(HoughPeak{ v, row, cell });
     if (w.peaks.size() < 2 * w.keep)
@@ -793,7 +1032,7 @@ void HoughAccumulator::addPeak(Worker& w, float v, int row, int cell)
     w.pruned = true;
 }
 
-void HoughAccumulator::collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur,
+void HoughAccumulatorImpl::collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur,
                                     const float* next, bool nextFlipped, int lo, int hi) const
 {
     const int last = cells_ - 1;
@@ -839,7 +1078,7 @@ void HoughAccumulator::collectPeaks(Worker& w, int row, const float* prev, bool 
     }
 }
 
-std::vector<HoughPeak> HoughAccumulator::selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep)
+std::vector<HoughPeak> HoughAccumulatorImpl::selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep)
 {
     const int rows = g_.rows;
     const double sepRows = minAngleSepDeg * CV_PI / 180.0 / g_.angleStep - 1e-9;
@@ -887,7 +1126,7 @@ std::vector<HoughPeak> HoughAccumulator::selectLines(int maxLines, double minAng
 firstRow - 1, firstRow, ..., endRow, wrapped, so that each row of the block sees both neighbours
 (row -1 is the last row and row `rows` is row 0, each with its distance axis reversed). A block
 votes two rows more than it owns: 2 / (rows / blocks) extra work. */
-void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
+void HoughAccumulatorImpl::voteBlock(Worker& w, int firstRow, int endRow) const
 {
     w.peaks.clear();
     // The buffers stay zero between votes (rows and counts are cleared where they were written),
@@ -946,7 +1185,7 @@ void HoughAccumulator::voteBlock(Worker& w, int firstRow, int endRow) const
         clearSlot(slot);
 }
 
-std::vector<Range> HoughAccumulator::planeBlocks(int firstRow, int endRow) const
+std::vector<Range> HoughAccumulatorImpl::planeBlocks(int firstRow, int endRow) const
 {
     // Four blocks per thread, the heaviest first (votePlane): the strong lines of a photograph
     // gather in a few rows (facades: near 0 and 90 degrees), so blocks of equal rows differ in cost
@@ -960,7 +1199,7 @@ std::vector<Range> HoughAccumulator::planeBlocks(int firstRow, int endRow) const
     return ranges;
 }
 
-int HoughAccumulator::pointsInBins(int from, int to) const
+int HoughAccumulatorImpl::pointsInBins(int from, int to) const
 {
     const int rows = g_.rows;
     int total = 0;
@@ -974,7 +1213,7 @@ int HoughAccumulator::pointsInBins(int from, int to) const
     return total;
 }
 
-void HoughAccumulator::votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker)
+void HoughAccumulatorImpl::votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker)
 {
     const int count = (int)blocks.size();
     if ((int)workers_.size() < firstWorker + count)
@@ -1010,7 +1249,7 @@ void HoughAccumulator::votePlane(size_t keep, float threshold, const std::vector
     activeWorkers_ = firstWorker + count;
 }
 
-double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
+double HoughAccumulatorImpl::vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
                               double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint, bool preview)
 {
     lines.clear();
@@ -1089,6 +1328,12 @@ double HoughAccumulator::vote(const CenteredEdges& edges, double k1, int maxLine
     return score;
 }
 
+std::unique_ptr<HoughAccumulator> createHoughAccumulator(const HoughGeometry& geometry)
+{
+    return std::unique_ptr<HoughAccumulator>(new HoughAccumulatorImpl(geometry));
+}
+
+} // namespace LD_SIMD_NAMESPACE
 } // namespace detail
 } // namespace ld
 } // namespace cv

@@ -4,6 +4,8 @@
 
 #include "edge_correction.hpp"
 
+#include <memory>
+
 namespace cv {
 namespace ld {
 namespace detail {
@@ -56,7 +58,11 @@ once. Not thread-safe: one per concurrent caller. */
 class HoughAccumulator
 {
 public:
-    explicit HoughAccumulator(const HoughGeometry& geometry);
+    /** An accumulator for @p geometry (which must outlive it), with the voting kernels the CPU
+    runs best: compiled for SSE4.1 where the processor has it (hough_accumulator_sse41.cpp),
+    else for the baseline instruction set. Both give the same votes bit for bit. */
+    static std::unique_ptr<HoughAccumulator> create(const HoughGeometry& geometry);
+    virtual ~HoughAccumulator();
 
     /** Corrects @p edges with the one-parameter model k1 about their centre, votes them and
     returns the summed votes of the @p maxLines best local maxima that are not within
@@ -68,90 +74,27 @@ public:
     the vote find one itself from a few rows voted first; false votes the whole plane without a
     threshold, the reference the others are tested against. The lines do not depend on either,
     only the time does. */
-    double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
-                std::vector<HoughPeak>& lines, float thresholdHint = 0.f, bool preview = true);
+    virtual double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg,
+                        double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint = 0.f,
+                        bool preview = true) = 0;
 
-    int rows() const { return g_.rows; }
+    virtual int rows() const = 0;
     //! How many votes had to be redone without a threshold (for tests and benchmarks).
-    int fallbacks() const { return fallbacks_; }
-    double angleOfRow(int row) const { return row * g_.angleStep; }
-    double distanceOfCell(int cell) const { return (cell - halfCells_) * g_.distanceStep; }
-
-private:
-    //! What one block of rows needs: its three rows, the peaks found in it, and the buffers of
-    //! the bounded vote (voteRow).
-    struct Worker
-    {
-        std::vector<float> rowStorage;  // three rows of stride_, all zero between votes
-        std::vector<HoughPeak> peaks;
-        size_t keep = 0;                // peaks kept by the pruning of addPeak
-        float threshold = 0.f;          // weakest peak still collected
-        bool pruned = false;            // some peak was dropped or not collected
-        std::vector<ushort> counts;         // per cell: points whose nearest cell it is
-        std::vector<int> counts32;          // the same for bands of more than 65535 points
-        std::vector<uchar> reach;           // per cell: its bound reaches the threshold
-        std::vector<uchar> hot;             // per cell: a cell within 2 may reach the threshold
-        std::vector<int> pairCell;          // per point of the band: its cell, or deadCell()
-        std::vector<float> pairFrac;        // and its position within the cell
-        // The row group being voted (prepareGroup): its first row, or -1, and the points of its
-        // bands that may vote for a cell able to reach the threshold, by local angle bin.
-        int groupFirst = -1;
-        bool grouped = false;               // false: the group's rows are voted as single rows
-        std::vector<float> gx, gy, gangle;  // the points kept, in the order of the sorted arrays
-        std::vector<int> gBinStart;         // local bin j (global first - bandBins + j) starts here
-        std::vector<int> gLo, gHi;          // per point of the group's bands: the cells it may touch
-        std::vector<int> coverDiff;         // per cell: +1 where an interval starts, -1 past its end
-        std::vector<int> reachPrefix;       // cells below a cell that may reach the threshold
-    };
-
-    float correctAndSort(const CenteredEdges& edges, double k1);
-    void voteBlock(Worker& w, int firstRow, int endRow) const;
-    void voteRow(Worker& w, int row, float* plane, int& lo, int& hi) const;
-    void prepareGroup(Worker& w, int firstRow) const;
-    struct RowBand;       // the band of one row: which points, where along the row
-    struct RowBandLanes;  // the same four points at a time
-    RowBand rowBand(int row) const;
-    void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
-                   float* plane, int& lo, int& hi) const;
-    template <typename Count>
-    int locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa, int begin, int end,
-                    const RowBand& band, int m, int& lo, int& hi) const;
-    void boundedVote(Worker& w, const float* sx, const float* sy, const float* sa, const int (*runs)[2], int nruns,
-                     const RowBand& band, float* plane, int& lo, int& hi) const;
-    template <typename Count>
-    void markHot(Worker& w, Count* counts, int lo, int hi, int pairs) const;
-    void voteHot(Worker& w, int pairs, float* plane) const;
-    //! A cell in the padding of a row, never hot: where the lanes of points outside the band go.
-    int deadCell() const { return cells_ + 2; }
-    static void addPeak(Worker& w, float v, int row, int cell);
-    void collectPeaks(Worker& w, int row, const float* prev, bool prevFlipped, const float* cur, const float* next,
-                      bool nextFlipped, int lo, int hi) const;
-    //! Rows firstRow .. endRow - 1 in blocks voted in parallel (votePlane).
-    std::vector<Range> planeBlocks(int firstRow, int endRow) const;
-    //! Sorted points in the angle bins from .. to - 1, wrapped modulo the rows.
-    int pointsInBins(int from, int to) const;
-    //! Votes @p blocks (ranges of rows) with workers firstWorker, ... and collects their peaks
-    //! into peaks_: after those of the workers before firstWorker, which are kept.
-    void votePlane(size_t keep, float threshold, const std::vector<Range>& blocks, int firstWorker);
-    std::vector<HoughPeak> selectLines(int maxLines, double minAngleSepDeg, double minDistanceSep);
-
-    const HoughGeometry& g_;
-    int halfCells_ = 0;
-    int cells_ = 0;
-    int stride_ = 0;              // floats per row: cells_ and a padding for deadCell()
-    int fallbacks_ = 0;           // votes done again in full (see vote())
-
-    CorrectedEdges corrected_;
-    std::vector<int> bin_;
-    // points sorted by angle bin: bin b holds [binStart_[b], binStart_[b+1])
-    std::vector<int> binStart_;
-    int maxBand_ = 0;                // most points in the band of one row
-    std::vector<int> stripeCounts_;  // per stripe of points and bin: count, then next slot
-    std::vector<float> sx_, sy_, sangle_;
-    std::vector<Worker> workers_;
-    int activeWorkers_ = 0;
-    std::vector<HoughPeak> peaks_;  // every worker's, for the selection
+    virtual int fallbacks() const = 0;
+    virtual double angleOfRow(int row) const = 0;
+    //! Distance from the centre of a cell of the last vote's plane.
+    virtual double distanceOfCell(int cell) const = 0;
 };
+
+/* The kernels compiled for each instruction set, each in its own namespace (see
+hough_accumulator_sse41.cpp): HoughAccumulator::create chooses. */
+namespace baseline {
+std::unique_ptr<HoughAccumulator> createHoughAccumulator(const HoughGeometry& geometry);
+}
+namespace sse41 {
+//! Null when the build has no SSE4.1 kernels (another compiler or processor family).
+std::unique_ptr<HoughAccumulator> createHoughAccumulator(const HoughGeometry& geometry);
+}
 
 } // namespace detail
 } // namespace ld

@@ -84,8 +84,7 @@ double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, 
 double scoreAtP(const HoughInput& in, double p, const EstimationParams& params, std::vector<HoughLine>& lines)
 {
     const HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
-    HoughAccumulator acc(geometry);
-    return scoreAtP(in, p, params, acc, lines, 0.f, false);
+    return scoreAtP(in, p, params, *HoughAccumulator::create(geometry), lines, 0.f, false);
 }
 
 } // namespace detail
@@ -135,7 +134,7 @@ public:
     detail::HoughAccumulator& operator[](size_t k)
     {
         while (pool_.size() <= k)
-            pool_.emplace_back(new detail::HoughAccumulator(geometry_));
+            pool_.push_back(detail::HoughAccumulator::create(geometry_));
         return *pool_[k];
     }
 
