@@ -1,5 +1,6 @@
 // The whole estimate (stages 1-3 of Table 1): image -> division model, with its report.
 #include "precomp.hpp"
+#include "improved_hough.hpp"
 #include "refinement_rounds.hpp"
 #include "ld_config.hpp"
 #include "ceres_refinement_detail.hpp"
@@ -188,7 +189,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
 
     // Stage 2
     t = detail::nowMs();
-    const HoughResult hough = houghDivisionLines(points, orientations, size, params);
+    const detail::HoughInput houghInput(points, orientations, size);
+    const HoughResult hough = detail::houghDivisionLines(houghInput, params);
     report.p0 = hough.p0;
     report.pValues = hough.pValues;
     report.houghScores = hough.scores;
@@ -196,7 +198,9 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
 
     t = detail::nowMs();
     const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, report.rMax);
-    const detail::AssociationInput edges(points, orientations);
+    // The cosines and sines of the orientations are the Hough input's centred normals: computed
+    // once (38000 points: 1.1 ms of trigonometry serially).
+    const detail::AssociationInput edges(houghInput.pts, houghInput.centered.nx, houghInput.centered.ny);
     std::vector<DetectedLine> lines = detail::associate(edges, model0, hough.lines, params);
     report.timings.association = detail::nowMs() - t;
     if (lines.empty())

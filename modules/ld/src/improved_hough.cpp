@@ -219,7 +219,11 @@ HoughResult houghDivisionLines(InputArray points, InputArray orientations, Size 
                                const EstimationParams& params)
 {
     params.validate();
-    detail::HoughInput in(points, orientations, imageSize);
+    return detail::houghDivisionLines(detail::HoughInput(points, orientations, imageSize), params);
+}
+
+HoughResult detail::houghDivisionLines(const HoughInput& in, const EstimationParams& params)
+{
     HoughResult result;
     result.pValues = detail::pGrid(params);
     const int count = (int)result.pValues.size();

@@ -28,6 +28,9 @@ private:
 
 std::vector<double> pGrid(const EstimationParams& params);
 
+//! houghDivisionLines on a prepared input; @p params must be valid.
+HoughResult houghDivisionLines(const HoughInput& in, const EstimationParams& params);
+
 class HoughAccumulator;
 
 //! One slice of Algorithm 1: the score of p and its N best lines (image coordinates), from the

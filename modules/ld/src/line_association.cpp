@@ -79,6 +79,18 @@ AssociationInput::AssociationInput(InputArray points, InputArray orientations)
         cosAngle[i] = std::cos(angles[i]);
         sinAngle[i] = std::sin(angles[i]);
     }
+    measureRegion();
+}
+
+AssociationInput::AssociationInput(std::vector<Point2f> points, std::vector<float> cosines, std::vector<float> sines)
+    : pts(std::move(points)), cosAngle(std::move(cosines)), sinAngle(std::move(sines))
+{
+    CV_Assert(pts.size() == cosAngle.size() && pts.size() == sinAngle.size());
+    measureRegion();
+}
+
+void AssociationInput::measureRegion()
+{
     if (pts.empty())
         return;
     // Edge density over the region the edges cover (the image, as far as the association knows).

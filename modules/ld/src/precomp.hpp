@@ -43,9 +43,15 @@ struct AssociationInput
     //! Validates and copies; the cosine and sine of each orientation, and the edge density and
     //! diagonal of the region the points cover (for the significance test), are computed here.
     AssociationInput(InputArray points, InputArray orientations);
+    //! From points already validated and the cosine and sine of their orientations (the estimate
+    //! takes them from the Hough stage's input, which computed the same values).
+    AssociationInput(std::vector<Point2f> points, std::vector<float> cosines, std::vector<float> sines);
     std::vector<Point2f> pts;
     std::vector<float> cosAngle, sinAngle;
     double density = 0.0, diagonal = 0.0;
+
+private:
+    void measureRegion();
 };
 
 //! associateEdgePoints on prepared points; @p params must be valid.
