@@ -220,6 +220,9 @@ private:
         std::vector<int> gLo, gHi;          // per point of the group's bands: the cells it may touch
         std::vector<int> coverDiff;         // per cell: +1 where an interval starts, -1 past its end
         std::vector<int> reachPrefix;       // cells below a cell that may reach the threshold
+        // The cells of the row just voted where a peak may be: all it touched without a threshold,
+        // with one the first and last that may reach it (markHot); empty when peakLo > peakHi.
+        int peakLo = 0, peakHi = -1;
     };
 
     float correctAndSort(const CenteredEdges& edges, double k1);
@@ -654,6 +657,22 @@ void HoughAccumulatorImpl::markHot(Worker& w, Count* counts, int lo, int hi, int
     for (; c <= hi; ++c)
         reach[c] = (float)(counts[c] + counts[c - 1]) + b1 * (float)(counts[c + 1] + counts[c - 2]) +
                        b2 * (float)counts[c + 2] >= level;
+    // The first and last cells that may reach the level (reach holds older rows past lo .. hi).
+    int first = lo, last = hi;
+#if CV_SIMD128
+    for (; first + 16 <= last + 1 && !v_check_any(v_load(reach + first) != v_setzero_u8()); first += 16)
+        ;
+#endif
+    while (first <= last && !reach[first])
+        ++first;
+#if CV_SIMD128
+    for (; last - 15 >= first && !v_check_any(v_load(reach + last - 15) != v_setzero_u8()); last -= 16)
+        ;
+#endif
+    while (last >= first && !reach[last])
+        --last;
+    w.peakLo = first;
+    w.peakHi = last;
     // hot[d] for the nearest cells d = lo + 2 .. hi - 2: one of d - 2 .. d + 2 may reach it.
     int d = lo + 2;
 #if CV_SIMD128
@@ -736,6 +755,8 @@ void HoughAccumulatorImpl::boundedVote(Worker& w, const float* sx, const float* 
                                    const int (*runs)[2], int nruns, const RowBand& band, float* plane, int& lo,
                                    int& hi) const
 {
+    w.peakLo = 0;
+    w.peakHi = -1;
     int bandPoints = 0;
     for (int r = 0; r < nruns; ++r)
         bandPoints += runs[r][1] - runs[r][0];
@@ -757,6 +778,15 @@ void HoughAccumulatorImpl::boundedVote(Worker& w, const float* sx, const float* 
         if (hi < lo)
             return;
         markHot(w, w.counts32.data(), lo, hi, pairs);
+    }
+    if (w.peakLo > w.peakHi)
+    {   /* No cell of the row can reach the threshold (the 1920x1080 facade: half of the rows that get
+        this far, with 8 to 45 % of their points): nothing to vote, the row stays zero. Otherwise
+        collectPeaks looks only between the first and last cells that may reach it. Measured (cycle
+        counters): a p of building.png 2 % fewer cycles, a sampled one 5 %. */
+        lo = cells_;
+        hi = -1;
+        return;
     }
     voteHot(w, pairs, plane);
 }
@@ -792,6 +822,8 @@ void HoughAccumulatorImpl::voteRow(Worker& w, int row, float* plane, int& lo, in
     {
         for (int r = 0; r < nruns; ++r)
             voteRange(sx_.data(), sy_.data(), sangle_.data(), runs[r][0], runs[r][1], rb, plane, lo, hi);
+        w.peakLo = lo;
+        w.peakHi = hi;
         return;
     }
     const int first = row - row % kGroupRows;
@@ -1152,10 +1184,13 @@ void HoughAccumulatorImpl::voteBlock(Worker& w, int firstRow, int endRow) const
     w.groupFirst = -1;
     float* buf[3] = { w.rowStorage.data(), w.rowStorage.data() + stride_, w.rowStorage.data() + 2 * stride_ };
     int lo[3] = { cells_, cells_, cells_ }, hi[3] = { -1, -1, -1 };
+    int peakLo[3] = { 0, 0, 0 }, peakHi[3] = { -1, -1, -1 };  // where collectPeaks looks (Worker::peakLo)
     auto voteInto = [&](int slot, int row) {
         lo[slot] = cells_;
         hi[slot] = -1;
         voteRow(w, row, buf[slot], lo[slot], hi[slot]);
+        peakLo[slot] = w.peakLo;
+        peakHi[slot] = w.peakHi;
     };
     // The rows stay zero between votes: each is cleared over the cells it touched.
     auto clearSlot = [&](int slot) {
@@ -1175,10 +1210,11 @@ void HoughAccumulatorImpl::voteBlock(Worker& w, int firstRow, int endRow) const
         const bool wrapNext = row == last;
         voteInto(nextSlot, wrapNext ? 0 : row + 1);
         if (rows == 1)
-            collectPeaks(w, row, buf[curSlot], false, buf[curSlot], buf[curSlot], false, lo[curSlot], hi[curSlot]);
+            collectPeaks(w, row, buf[curSlot], false, buf[curSlot], buf[curSlot], false, peakLo[curSlot],
+                         peakHi[curSlot]);
         else
-            collectPeaks(w, row, buf[prevSlot], row == 0, buf[curSlot], buf[nextSlot], wrapNext, lo[curSlot],
-                         hi[curSlot]);
+            collectPeaks(w, row, buf[prevSlot], row == 0, buf[curSlot], buf[nextSlot], wrapNext, peakLo[curSlot],
+                         peakHi[curSlot]);
         clearSlot(prevSlot);
     }
     for (int slot = 0; slot < 3; ++slot)
