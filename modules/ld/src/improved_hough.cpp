@@ -250,8 +250,9 @@ HoughResult detail::houghDivisionLines(const HoughInput& in, const EstimationPar
                 /* The first p scored in full has no full neighbour for a hint; the sampled N-th
                 line's votes, scaled to all the points, give one. A line of n points has about
                 n / step in the sample, and so about that share of its votes: 0.75 of that scaled
-                estimate (0.6 of it with the 0.8 of a hint at the same p) leaves room for the
-                sample's noise. Measured on building.png: its first full p 7.0 -> 4.2 ms. */
+                estimate (0.64 of it with the 0.85 of a hint at the same p) leaves room for the
+                sample's noise (0.65 and 0.85 instead: the same total time over the validation's
+                first 200 scenes). Measured on building.png: its first full p 7.0 -> 4.2 ms. */
                 scoreIndices(in, result.pValues, idx, params, acc, result.scores, lines, [&](int i) {
                     return 0.75f * sampleStep *
                            thresholdHint(i, result.pValues, sampleScores, sampleLines, params.maxLines);

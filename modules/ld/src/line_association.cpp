@@ -144,7 +144,7 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
     auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates,
                          std::vector<std::vector<int>>& members) {
         const double hx = hxf, hy = hyf;
-        // The corrected normal (Update_orientation, see correctRangeForVoting) matters only for
+        // The corrected normal (Update_orientation, see correctRangeForVoting in hough_accumulator.cpp) matters only for
         // points within max_d of some line: it is computed for those alone. Its orientation is
         // within max_angle of the line's, modulo pi, when the sine of the angle between them is at
         // most sin(max_angle): no arctangent needed.
