@@ -125,6 +125,9 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
     return (float)(factor * lines[nearest].back().votes);
 }
 
+//! Edge points above which scoreIndices votes one p at a time (on every thread) instead of waves.
+const size_t kMaxPointsForWaves = 62500;
+
 /** Accumulators for the values of p voted at once (scoreIndices), one per thread, made as needed:
 their buffers serve from one p to the next. */
 class AccumulatorPool
@@ -151,12 +154,16 @@ of rows and pays the hand-over of its stages. A wave takes the indices nearest t
 scored before it, so that its hints are as good as one p after the other would give them (the
 coarse pass's seven values: the middle one first, on every thread, then pairs outwards; a climb's
 two neighbours of its centre together); with nothing scored yet, the middle index goes alone. The
-scores and lines do not depend on the order, only the time does. */
+scores and lines do not depend on the order, only the time does.
+
+Above kMaxPointsForWaves edge points one p at a time on every thread is faster: two votes of a
+large image at once fill the shared cache with two sets of sorted points (the 8 MP facade's Hough
+stage 273 -> 252 ms without waves, the 1920x1080 one the same either way). */
 void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid, const std::vector<int>& indices,
                   const EstimationParams& params, AccumulatorPool& accumulators, std::vector<double>& scores,
                   std::vector<std::vector<HoughLine>>& lines, const std::function<float(int)>& fallbackHint = nullptr)
 {
-    const int threads = std::max(1, getNumThreads());
+    const int threads = in.centered.size() > kMaxPointsForWaves ? 1 : std::max(1, getNumThreads());
     std::vector<int> todo = indices;
     while (!todo.empty())
     {
