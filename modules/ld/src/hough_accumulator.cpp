@@ -177,16 +177,7 @@ class HoughAccumulatorImpl final : public HoughAccumulator
 public:
     explicit HoughAccumulatorImpl(const HoughGeometry& geometry);
 
-    /** Corrects @p edges with the one-parameter model k1 about their centre, votes them and
-    returns the summed votes of the @p maxLines best local maxima that are not within
-    (minAngleSepDeg, minDistanceSep) of a stronger one; @p lines receives them, strongest first.
-
-    @p thresholdHint, when positive, is a guess of votes the N-th line will have at least (from a
-    neighbouring p): the vote then skips the exact votes of the cells that cannot reach it, and if
-    the guess proves wrong the plane is voted again without it. Without a hint, @p preview lets
-    the vote find one itself from a few rows voted first; false votes the whole plane without a
-    threshold, the reference the others are tested against. The lines do not depend on either,
-    only the time does. */
+    // The interface's documentation (hough_accumulator.hpp) says what these do.
     double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
                 std::vector<HoughPeak>& lines, float thresholdHint, bool preview) override;
 
