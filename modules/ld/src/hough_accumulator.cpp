@@ -39,8 +39,8 @@ std::unique_ptr<HoughAccumulator> HoughAccumulator::create(const HoughGeometry& 
 {
     /* SSE4.1 has the instructions the vector loops below otherwise emulate (floor, minimum and
     maximum of 32-bit integers, blends, lane extraction): measured, the Hough stage of building.png
-    45.9 -> 43.4 ms, of the 1920x1080 facade 97.5 -> 89.8 ms. cv::checkHardwareSupport honours
-    OPENCV_CPU_DISABLE=SSE4_1, which the tests use to run the baseline kernels. */
+    47.2 -> 44.5 ms, of the 1920x1080 facade 97.2 -> 90.5 ms (baseline kernels forced by
+    OPENCV_CPU_DISABLE=SSE4.1, which cv::checkHardwareSupport honours and the tests use too). */
     if (checkHardwareSupport(CV_CPU_SSE4_1))
         if (std::unique_ptr<HoughAccumulator> fast = sse41::createHoughAccumulator(geometry))
             return fast;
