@@ -180,8 +180,9 @@ struct Neighbourhood4
         const v_float32x4 fx = x - v_cvt_f32(xi), fy = y - v_cvt_f32(yi);
         // Offsets of the top-left corner from the pixel: -1, 0 or 1 in each direction.
         const v_int32x4 dx = xi - (v_setall_s32(x0) + v_int32x4(0, 1, 2, 3)), dy = yi - v_setall_s32(y0);
-        const v_float32x4 xm = v_reinterpret_as_f32(dx == v_setall_s32(-1)), x0m = v_reinterpret_as_f32(dx == v_setzero_s32());
-        const v_float32x4 ym = v_reinterpret_as_f32(dy == v_setall_s32(-1)), y0m = v_reinterpret_as_f32(dy == v_setzero_s32());
+        const v_int32x4 minusOne = v_setall_s32(-1), zeroOffset = v_setzero_s32();
+        const v_float32x4 xm = v_reinterpret_as_f32(dx == minusOne), x0m = v_reinterpret_as_f32(dx == zeroOffset);
+        const v_float32x4 ym = v_reinterpret_as_f32(dy == minusOne), y0m = v_reinterpret_as_f32(dy == zeroOffset);
         // Per row of the neighbourhood, its left (column offset dx) and right (dx + 1) corners.
         v_float32x4 left[4], right[4];
         for (int r = 0; r < 4; ++r)

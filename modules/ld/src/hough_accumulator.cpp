@@ -181,7 +181,6 @@ public:
     double vote(const CenteredEdges& edges, double k1, int maxLines, double minAngleSepDeg, double minDistanceSep,
                 std::vector<HoughPeak>& lines, float thresholdHint, bool preview) override;
 
-    int rows() const override { return g_.rows; }
     int fallbacks() const override { return fallbacks_; }
     double angleOfRow(int row) const override { return row * g_.angleStep; }
     double distanceOfCell(int cell) const override { return (cell - halfCells_) * g_.distanceStep; }
@@ -264,7 +263,6 @@ private:
     int activeWorkers_ = 0;
     std::vector<HoughPeak> peaks_;  // every worker's, for the selection
 };
-
 
 /* What voteRange and locateRange share: which sorted points lie in the band of the row of angle
 beta, and where they fall along the row, in cells. Both take them from here, so that the bounded
@@ -397,21 +395,8 @@ float HoughAccumulatorImpl::correctAndSort(const CenteredEdges& edges, double k1
     binStart_[rows] = total;
     // The most points a row's band holds: what a worker's buffers of points must take.
     maxBand_ = 0;
-    const int band = g_.bandBins;
     for (int row = 0; row < rows; ++row)
-    {
-        int count = 0;
-        for (int db = -band; db <= band;)
-        {
-            int b = (row + db) % rows;
-            if (b < 0)
-                b += rows;
-            const int len = std::min(band - db + 1, rows - b);
-            count += binStart_[b + len] - binStart_[b];
-            db += len;
-        }
-        maxBand_ = std::max(maxBand_, count);
-    }
+        maxBand_ = std::max(maxBand_, pointsInBins(row - g_.bandBins, row + g_.bandBins + 1));
     parallel_for_(Range(0, stripes), [&](const Range& r) {
         for (int t = r.start; t < r.end; ++t)
         {
@@ -1216,8 +1201,9 @@ std::vector<Range> HoughAccumulatorImpl::planeBlocks(int firstRow, int endRow) c
 {
     // Four blocks per thread, the heaviest first (votePlane): the strong lines of a photograph
     // gather in a few rows (facades: near 0 and 90 degrees), so blocks of equal rows differ in cost
-    // (building.png: 0.12 to 1.96 ms). Blocks of at least 64 rows keep the two extra rows of each under 3%; eight
-    // or sixteen per thread measured slower (those extra rows fall in the heavy rows too).
+    // (building.png: 0.12 to 1.96 ms). Blocks of at least 64 rows keep the two extra rows of each
+    // under 3 %; eight or sixteen per thread measured slower (those extra rows fall in the heavy
+    // rows too).
     const int rows = endRow - firstRow;
     const int blocks = std::max(1, std::min(4 * getNumThreads(), rows / 64));
     std::vector<Range> ranges(blocks);
@@ -1249,8 +1235,9 @@ void HoughAccumulatorImpl::votePlane(size_t keep, float threshold, const std::ve
     free thread: the longest job first, so that the last ones to start are short and the threads end
     together. cv::parallel_for_ over the blocks themselves (TBB in Debian's OpenCV) gave each thread
     a contiguous half of them, and the half with the 90-degree lines of a facade finished last.
-    Measured: building.png's Hough stage 52.1 -> 49.5 ms, the 1920x1080 facade's 103 -> 100 ms; the default search over ld_validate_search's first 100 large and 100 small scenes 5415
-    + 4562 -> 5174 + 4337 ms. The order changes no peak: a block's peaks depend on its rows alone. */
+    Measured: building.png's Hough stage 52.1 -> 49.5 ms, the 1920x1080 facade's 103 -> 100 ms;
+    the default search over ld_validate_search's first 100 large and 100 small scenes 5415 + 4562
+    -> 5174 + 4337 ms. The order changes no peak: a block's peaks depend on its rows alone. */
     std::vector<std::pair<int, int>> order(count);
     for (int i = 0; i < count; ++i)
         order[i] = { -pointsInBins(blocks[i].start - g_.bandBins - 1, blocks[i].end + g_.bandBins + 1), i };

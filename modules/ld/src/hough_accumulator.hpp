@@ -78,7 +78,6 @@ public:
                         double minDistanceSep, std::vector<HoughPeak>& lines, float thresholdHint = 0.f,
                         bool preview = true) = 0;
 
-    virtual int rows() const = 0;
     //! How many votes had to be redone without a threshold (for tests and benchmarks).
     virtual int fallbacks() const = 0;
     virtual double angleOfRow(int row) const = 0;

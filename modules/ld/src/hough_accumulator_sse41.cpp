@@ -6,7 +6,7 @@
 // so that their functions are compiled for the baseline instruction set as everywhere else and
 // the linker cannot pick an SSE4.1 copy of one of them for the baseline code. OpenCV's universal
 // intrinsics are included after it, in their own namespace (cv::hal_SSE4_1, from
-// CV_CPU_DISPATCH_MODE), and the kernels in detail::sse41. The test hough_kernels_isolated checks
+// CV_CPU_DISPATCH_MODE), and the kernels in detail::sse41. The test hough_sse41_isolated checks
 // the object file: no SSE4.1 instruction outside those two namespaces.
 #include "hough_accumulator.hpp"
 

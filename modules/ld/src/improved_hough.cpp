@@ -99,6 +99,16 @@ double houghScoreAtP(InputArray points, InputArray orientations, Size imageSize,
 
 namespace {
 
+//! The scored grid index nearest to @p i (the lower one on ties), or -1 when none is scored.
+int nearestScored(int i, const std::vector<double>& scores)
+{
+    int nearest = -1;
+    for (int j = 0; j < (int)scores.size(); ++j)
+        if (!std::isnan(scores[j]) && (nearest < 0 || std::abs(j - i) < std::abs(nearest - i)))
+            nearest = j;
+    return nearest;
+}
+
 /* The votes of the N-th line at the nearest scored p, scaled by how far it is: a threshold the N-th
 line of grid index i very likely passes (HoughAccumulator::vote). It changes little over 0.1 of p
 (building.png: 60 to 63 over the whole grid) but up to 1.7 times over 0.5 near a sharp optimum
@@ -114,10 +124,7 @@ benchmark facade's Hough stage 117 -> 103 ms, building.png 53.9 -> 52.5 ms. */
 float thresholdHint(int i, const std::vector<double>& grid, const std::vector<double>& scores,
                     const std::vector<std::vector<HoughLine>>& lines, int maxLines)
 {
-    int nearest = -1;
-    for (int j = 0; j < (int)grid.size(); ++j)
-        if (!std::isnan(scores[j]) && (nearest < 0 || std::abs(j - i) < std::abs(nearest - i)))
-            nearest = j;
+    const int nearest = nearestScored(i, scores);
     if (nearest < 0 || (int)lines[nearest].size() < maxLines)
         return 0.f;
     const double distance = std::abs(grid[nearest] - grid[i]);
@@ -171,11 +178,8 @@ void scoreIndices(const detail::HoughInput& in, const std::vector<double>& grid,
         std::vector<std::pair<int, int>> byDistance;
         for (int i : todo)
         {
-            int d = std::numeric_limits<int>::max();
-            for (int j = 0; j < (int)grid.size(); ++j)
-                if (!std::isnan(scores[j]))
-                    d = std::min(d, std::abs(j - i));
-            byDistance.push_back({ d, i });
+            const int nearest = nearestScored(i, scores);
+            byDistance.push_back({ nearest < 0 ? std::numeric_limits<int>::max() : std::abs(nearest - i), i });
         }
         std::vector<int> wave;
         if (byDistance[0].first == std::numeric_limits<int>::max() && todo.size() > 1)

@@ -144,10 +144,10 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
     auto exactTest = [&](size_t i, float ux, float uy, float r2, float g, float hxf, float hyf, uint64 candidates,
                          std::vector<std::vector<int>>& members) {
         const double hx = hxf, hy = hyf;
-        // The corrected normal (Update_orientation, see correctRangeForVoting in hough_accumulator.cpp) matters only for
-        // points within max_d of some line: it is computed for those alone. Its orientation is
-        // within max_angle of the line's, modulo pi, when the sine of the angle between them is at
-        // most sin(max_angle): no arctangent needed.
+        // The corrected normal (Update_orientation, see correctRangeForVoting in
+        // hough_accumulator.cpp) matters only for points within max_d of some line: it is computed
+        // for those alone. Its orientation is within max_angle of the line's, modulo pi, when the
+        // sine of the angle between them is at most sin(max_angle): no arctangent needed.
         double cnx = 0.0, cny = 0.0, cnorm2 = -1.0;
         // The paper leaves open whether a point may join several lines; it joins the nearest
         // only, so that no point weighs twice in E(p) (Equation 11).
@@ -165,7 +165,8 @@ std::vector<DetectedLine> associate(const AssociationInput& in, const DivisionMo
                 cny = sinAngle[i] - mu * ux;
                 cnorm2 = cnx * cnx + cny * cny;
             }
-            // |cross| > sin(max_angle) |n|, squared: no square root (hypot was a quarter of the association's time in a profile of building.png).
+            // |cross| > sin(max_angle) |n|, squared: no square root (hypot was a quarter of the
+            // association's time in a profile of building.png).
             const double cross = cnx * ny[j] - cny * nx[j];
             if (cross * cross > sinMaxAngle2 * cnorm2)
                 return;

@@ -64,10 +64,11 @@ TEST(HoughKernels, Sse41VotesAreTheBaselineVotesBitForBit)
     struct Case { int kind; Size size; double p; double noise; };
     const Case cases[] = { { 0, Size(640, 480), 1.2, 1.0 }, { 1, Size(800, 600), 2.4, 2.0 },
                            { 2, Size(1072, 712), 0.5, 0.0 }, { 0, Size(1280, 720), 2.9, 3.0 } };
-    int votes = 0, fallbacks = 0;
+    int seed = 77;
     for (const Case& c : cases)
     {
-        const Edges e = sceneEdges(c.kind, c.size, c.p, c.noise, 77 + votes);
+        const Edges e = sceneEdges(c.kind, c.size, c.p, c.noise, seed);
+        seed += 12;
         ASSERT_GT(e.centered.size(), 1000u);
         for (double p : { 0.0, c.p, 3.0 })
         {
@@ -93,14 +94,11 @@ TEST(HoughKernels, Sse41VotesAreTheBaselineVotesBitForBit)
                 expectSamePeaks(a, b);
                 expectSamePeaks(reference, b);
                 EXPECT_EQ(base->distanceOfCell(a[0].cell), fast->distanceOfCell(b[0].cell));
-                ++votes;
             }
         }
         EXPECT_EQ(base->fallbacks(), fast->fallbacks());
-        fallbacks = fast->fallbacks();
     }
-    EXPECT_GT(fallbacks, 0);  // the too-high hints took the second vote
-    EXPECT_EQ(votes, 4 * 3 * 4);
+    EXPECT_GT(fast->fallbacks(), 0);  // the too-high hints took the second vote
 }
 
 } // namespace
