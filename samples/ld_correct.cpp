@@ -61,6 +61,8 @@ struct Options
     std::string exportLensfun, exportPto, exportFfmpeg, exportStmap; // other tools (doc/workflows.md)
     double alpha = -1.0;
     bool alphaGiven = false;
+    double fov = ld::kDefaultFovDeg; // --fov: framing of a lens whose singular circle is in the frame
+    bool fovGiven = false;
     bool demo = false, quiet = false, joint = false, requireReliable = false;
     bool folderInput = false; // an input was a folder: outputs go to folders as for several inputs
     int jobs = 0; // 0: as many images at once as OpenCV has threads
@@ -133,6 +135,9 @@ void printHelp(Options& o)
         "                        (every p with --exhaustive-search; else the values searched)\n"
         "  --alpha A             framing of the corrected image: -1 keeps the model's own coordinates\n"
         "                        (default), 0 keeps only valid pixels, 1 keeps every input pixel\n"
+        "  --fov DEG             a circular fisheye (the model's singular circle inside the frame: no p,\n"
+        "                        kappa <= -1) is corrected inside that circle and framed to this field of\n"
+        "                        view across the output's diagonal, in (0, 180) degrees (default 120)\n"
         "  --save-model FILE     write the estimated model (cv::FileStorage: .yml, .json, .xml)\n"
         "  --apply-model FILE    correct every input with a saved model, no estimation\n"
         "  --export-opencv FILE  write OpenCV camera matrix + rational and fisheye coefficients with their fit error\n"
@@ -290,6 +295,14 @@ Options parseCommandLine(int argc, char** argv)
         if (name == "fast-search") { o.params.fastSearch = true; continue; }
         if (name == "exhaustive-search") { o.params.fastSearch = false; continue; }
         if (name == "pixel-edges") { o.params.subpixelEdges = false; continue; }
+        if (name == "fov")
+        {
+            o.fov = args.number();
+            o.fovGiven = true;
+            if (!(o.fov > 0.0 && o.fov < 180.0))
+                usageError("--fov must be in (0, 180) degrees");
+            continue;
+        }
         if (name == "alpha")
         {
             o.alpha = args.number();
@@ -643,6 +656,27 @@ struct InputResult
 
 double nowMs() { return (double)getTickCount() * 1000.0 / getTickFrequency(); }
 
+/** The corrected image: framed by --alpha, or, for a lens whose singular circle lies inside the
+frame (a circular fisheye: no border to frame by), to the field of view --fov. A --fov that does not
+apply says so in @p notes. */
+void correct(const Mat& image, Mat& corrected, const ld::DivisionModel& model, const Options& o,
+             std::vector<String>& notes)
+{
+    const Size size = image.size();
+    if (ld::singularRadius(model) <= ld::maxRadius(size, model.center))
+    {
+        Mat map1, map2;
+        ld::initUndistortDivisionMapWithFraming(model, size, ld::getUndistortedFramingFov(model, size, o.fov), Size(),
+                                                CV_32FC1, map1, map2);
+        remap(image, corrected, map1, map2, INTER_LINEAR, BORDER_CONSTANT);
+        return;
+    }
+    if (o.fovGiven)
+        notes.push_back("--fov applies only to a lens whose singular circle lies inside the frame (a circular fisheye); "
+                        "this image was framed by --alpha");
+    ld::undistortDivision(image, corrected, model, o.alpha);
+}
+
 void processImage(const Options& o, const std::string& name, const Mat& image, bool many, InputResult& r,
                   const ld::DivisionModel* fixedModel)
 {
@@ -712,7 +746,7 @@ void processImage(const Options& o, const std::string& name, const Mat& image, b
         Mat corrected;
         try
         {
-            ld::undistortDivision(image, corrected, r.model, o.alpha);
+            correct(image, corrected, r.model, o, r.report.warnings);
         }
         catch (const cv::Exception& e)
         {
@@ -1214,7 +1248,11 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
     j.key("k2").value(r.model.k2);
     j.key("cx").value(r.model.center.x);
     j.key("cy").value(r.model.center.y);
-    j.key("p").value(r.model.pForImage(r.size));
+    j.key("p").value(r.model.pForImage(r.size)); // null for a lens with no p (kappa <= -1)
+    {
+        const double R = ld::maxRadius(r.size, r.model.center);
+        j.key("kappa").value(r.model.k1 * R * R);
+    }
     j.endObject();
     if (r.rescaledFrom.area() > 0)
         j.key("model_rescaled_from").beginArray().value(r.rescaledFrom.width).value(r.rescaledFrom.height).endArray();
@@ -1271,8 +1309,20 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
                                     : rep.fittedModel == ld::MODEL_K1_CENTER ? "k1-center" : "k1k2-center");
         j.key("uncertainty").beginObject();
         j.key("p_std").value(rep.pStd);
+        j.key("kappa_std").value(rep.kappaStd);
         j.key("corner_px").value(rep.cornerStd);
         j.endObject();
+        // A circular fisheye: the image circle found and the disc the estimate used (p0 and the
+        // Hough curve are p about its radius); null for other photos.
+        if (rep.imageCircleRadius > 0)
+        {
+            j.key("image_circle").beginObject();
+            j.key("radius").value(rep.imageCircleRadius);
+            j.key("search_radius").value(rep.searchRadius);
+            j.endObject();
+        }
+        else
+            j.key("image_circle").value(std::numeric_limits<double>::quiet_NaN()); // null
         const ld::EstimationEvidence& ev = rep.evidence;
         j.key("evidence").beginObject();
         j.key("num_lines").value(rep.numLines);
@@ -1324,6 +1374,14 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
     j.endObject();
 }
 
+//! "p = ... +- ..." or, for a lens with no p (its singular circle inside the frame), its kappa.
+std::string lensFigure(const ld::EstimationReport& rep)
+{
+    if (std::isfinite(rep.p))
+        return cv::format("p = %.4f +- %.4f", rep.p, rep.pStd);
+    return cv::format("kappa = %.4f +- %.4f (no p: the singular circle lies inside the frame)", rep.kappa, rep.kappaStd);
+}
+
 void printSummary(const InputResult& r)
 {
     if (!r.ok)
@@ -1337,9 +1395,9 @@ void printSummary(const InputResult& r)
                      r.image.c_str(), r.report.p, r.report.p0, r.joint->images.size(), r.model.k1, r.report.numLines,
                      r.report.numPoints, r.report.error);
     else if (r.estimated)
-        std::fprintf(stderr, "%s: p = %.4f +- %.4f (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = "
+        std::fprintf(stderr, "%s: %s (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = "
                      "%.4g), %.0f ms, %s\n",
-                     r.image.c_str(), r.report.p, r.report.pStd, r.report.p0, r.model.k1, r.report.numLines,
+                     r.image.c_str(), lensFigure(r.report).c_str(), r.report.p0, r.model.k1, r.report.numLines,
                      r.report.numPoints, r.report.error, r.report.error0, r.estimateMs,
                      r.report.reliable ? "reliable" : "UNRELIABLE (see the warnings)");
     else if (r.rescaledFrom.area() > 0)

@@ -264,7 +264,7 @@ RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>& lines
 
 RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine>& lines, const DivisionModel& initial,
                                                   Size imageSize, int modelKind, const EstimationParams& params,
-                                                  double robustScale, bool refuseFolding)
+                                                  double robustScale, bool refuseFolding, double discRadius)
 {
     params.validate();
     if (!std::isfinite(robustScale) || robustScale < 0)
@@ -273,7 +273,7 @@ RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine
     if (imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error_(Error::StsBadSize, ("image size must be positive, got %dx%d", imageSize.width, imageSize.height));
     const Point2d c0 = initial.center;
-    const double R = maxRadius(imageSize, c0);
+    const double R = discRadius > 0 ? discRadius : maxRadius(imageSize, c0);
     checkNotFolding(initial, R, "the starting model");
     const double t0 = detail::nowMs();
     RefinementResult res;
@@ -289,7 +289,7 @@ RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine
         m.center = Point2d(c0.x + R * s.x[1], c0.y + R * s.x[2]);
     if (modelKind == MODEL_K1K2_CENTER)
         m.k2 = s.x[3] / (R2 * R2);
-    const double rMax = maxRadius(imageSize, m.center);
+    const double rMax = discRadius > 0 ? discRadius : maxRadius(imageSize, m.center);
     const String what = format("the refined %s model", kindName(modelKind));
     if (refuseFolding)
         checkNotFolding(m, rMax, what.c_str());
@@ -328,7 +328,7 @@ RefinementResult refineDivisionModelCeres(const std::vector<DetectedLine>& lines
 }
 
 RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine>&, const DivisionModel&, Size,
-                                                  int modelKind, const EstimationParams&, double, bool)
+                                                  int modelKind, const EstimationParams&, double, bool, double)
 {
     checkKind(modelKind);
     noCeres("refineDivisionModelCeres (the Ceres refinement and the k1-center / k1k2-center models)");

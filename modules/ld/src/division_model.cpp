@@ -46,8 +46,11 @@ DivisionModel DivisionModel::fromPWithCenter(double p, Point2d center_, double r
 double DivisionModel::toP(double rMax) const
 {
     const double r2 = rMax * rMax;
-    // Equation 5: p = (r~max - rmax) / rmax with r~max = rmax / (1 + k1 rmax^2 + k2 rmax^4).
-    return 1.0 / (1.0 + k1 * r2 + k2 * r2 * r2) - 1.0;
+    // Equation 5: p = (r~max - rmax) / rmax with r~max = rmax / (1 + k1 rmax^2 + k2 rmax^4). With
+    // the denominator at or below 0 the singular circle lies within rmax: rmax has no corrected
+    // radius, and p no meaning.
+    const double d = 1.0 + k1 * r2 + k2 * r2 * r2;
+    return d > 0.0 ? 1.0 / d - 1.0 : std::numeric_limits<double>::quiet_NaN();
 }
 
 double DivisionModel::pForImage(Size imageSize) const { return toP(maxRadius(imageSize, center)); }
@@ -58,29 +61,42 @@ double DivisionModel::undistortRadius(double r) const
     return r / (1.0 + k1 * r2 + k2 * r2 * r2);
 }
 
+namespace {
+
+//! The smallest s > 0 with a s^2 + b s + c = 0 (c > 0); infinity if none.
+double smallestPositiveRoot(double a, double b, double c)
+{
+    const double inf = std::numeric_limits<double>::infinity();
+    if (a == 0.0)
+        return b < 0.0 ? -c / b : inf;
+    const double disc = b * b - 4.0 * a * c;
+    if (disc < 0.0)
+        return inf;
+    const double sq = std::sqrt(disc);
+    // numerically stable roots
+    const double q = -0.5 * (b + (b >= 0 ? sq : -sq));
+    const double s1 = q / a, s2 = (q != 0.0) ? c / q : inf;
+    double best = inf;
+    if (s1 > 0.0) best = std::min(best, s1);
+    if (s2 > 0.0) best = std::min(best, s2);
+    return best;
+}
+
+} // namespace
+
+double singularRadius(const DivisionModel& model)
+{
+    // 1 + k1 s + k2 s^2 = 0 with s = r^2
+    const double s = smallestPositiveRoot(model.k2, model.k1, 1.0);
+    return std::isinf(s) ? s : std::sqrt(s);
+}
+
 double DivisionModel::monotonicRadius() const
 {
     // With s = r^2 and D = 1 + k1 s + k2 s^2, d/dr [r / D] = (1 - k1 s - 3 k2 s^2) / D^2. The map is
     // increasing and finite up to the first positive s where the numerator or D vanishes.
-    auto firstPositiveRoot = [](double a, double b, double c) -> double {
-        // smallest s > 0 with a s^2 + b s + c = 0, c > 0; infinity if none.
-        const double inf = std::numeric_limits<double>::infinity();
-        if (a == 0.0)
-            return b < 0.0 ? -c / b : inf;
-        const double disc = b * b - 4.0 * a * c;
-        if (disc < 0.0)
-            return inf;
-        const double sq = std::sqrt(disc);
-        // numerically stable roots
-        const double q = -0.5 * (b + (b >= 0 ? sq : -sq));
-        double s1 = q / a, s2 = (q != 0.0) ? c / q : inf;
-        double best = inf;
-        if (s1 > 0.0) best = std::min(best, s1);
-        if (s2 > 0.0) best = std::min(best, s2);
-        return best;
-    };
-    const double sNum = firstPositiveRoot(-3.0 * k2, -k1, 1.0); // 1 - k1 s - 3 k2 s^2 = 0
-    const double sDen = firstPositiveRoot(k2, k1, 1.0);        // 1 + k1 s + k2 s^2 = 0
+    const double sNum = smallestPositiveRoot(-3.0 * k2, -k1, 1.0); // 1 - k1 s - 3 k2 s^2 = 0
+    const double sDen = smallestPositiveRoot(k2, k1, 1.0);       // 1 + k1 s + k2 s^2 = 0
     const double s = std::min(sNum, sDen);
     return std::isinf(s) ? s : std::sqrt(s);
 }

@@ -120,6 +120,21 @@ double peakProminence(const std::vector<double>& scores, const std::vector<doubl
     return 1.0 - std::min(1.0, *std::min_element(filled.begin(), filled.end()) / best);
 }
 
+String imageCircleNote(const EstimationReport& report, const DivisionModel& model)
+{
+    String note = format("circular fisheye: its image circle (radius %.0f px) was found; the model was estimated "
+                         "from the lines inside %.0f px of the centre, and p0 and the Hough curve are p about that "
+                         "radius; kappa = k1 r_max^2 = %.4g",
+                         report.imageCircleRadius, report.searchRadius, report.kappa);
+    const double horizon = singularRadius(model);
+    if (report.kappa <= -1.0)
+        note += format("; the model's singular circle (the horizon, 90 degrees from the axis) lies %.0f px from the "
+                       "centre, inside the frame, so the lens has no p and the correction is defined inside that "
+                       "circle: the corrected image shows a field of view (ld_correct --fov, default %.0f degrees)",
+                       horizon, kDefaultFovDeg);
+    return note;
+}
+
 void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params)
 {
     const RefinementResult& chosen = out.chosen;
@@ -127,7 +142,11 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     report.ceres = out.ceres;
     report.refinedBy = out.producedBy;
     report.fittedModel = out.modelKind;
+    // p, pStd and the verdicts are about the radius stage 2 and 3 worked in (out.rMax): the
+    // image's r_max, or a circular fisheye's disc (then the frame's figures follow at the end).
+    const double pSearch = chosen.p;
     report.rMax = out.rMax;
+    report.searchRadius = out.rMax;
     report.p = chosen.p;
     report.k1 = chosen.model.k1;
     report.error0 = chosen.error0;
@@ -142,7 +161,7 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     // Uncertainty
     report.pStd = out.pStd;
     // kappa = k1 r_max^2 = -p / (1 + p), so d kappa = -d p / (1 + p)^2
-    const double kappaStd = out.pStd / ((1 + report.p) * (1 + report.p));
+    const double kappaStd = out.pStd / ((1 + pSearch) * (1 + pSearch));
     report.cornerStd = out.cornerStd >= 0 ? out.cornerStd : cornerDisplacement(chosen.model, out.rMax, kappaStd);
     report.centerStd = out.centerStd;
     report.k2Std = out.k2Std;
@@ -200,11 +219,11 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
                                  "straight lines near the borders, or --joint",
                                  100 * ev.reach));
     const double far = kFarFraction * runawayShift(report.p0, params);
-    if (out.modelKind == MODEL_K1 && std::abs(report.p - report.p0) > far)
+    if (out.modelKind == MODEL_K1 && std::abs(pSearch - report.p0) > far)
         reasons.push_back(format("the refinement moved p from the Hough value %.2f to %.3f, more than %.2f (half the "
                                  "move at which the lines are rejected): the Hough peak and the lines' straightness "
                                  "disagree; check the lines (--lines) and the score curve (--score-plot)",
-                                 report.p0, report.p, far));
+                                 report.p0, pSearch, far));
     if (out.modelKind != params.model)
         reasons.push_back("the extended model's centre (or k2) is not determined by these lines (see the warning "
                           "above): the one-parameter model was returned instead");
@@ -218,7 +237,7 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     if (!(report.cornerStd <= kMaxCornerStd))
         reasons.push_back(format("the model is uncertain: one standard deviation of p (%.3g) moves the corners by "
                                  "%.1f px%s; add photos with --joint",
-                                 report.pStd, report.cornerStd,
+                                 out.pStd, report.cornerStd,
                                  ev.lineAgreement > kMaxDisagreement
                                      ? format(" (the lines disagree: each alone wants a different p, spread %.3f, %.1f "
                                               "times what their noise explains; some may be curved, or the lens may "
@@ -228,6 +247,24 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     report.reliable = reasons.empty();
     for (String& r : reasons)
         report.warnings.push_back("unreliable: " + r);
+
+    /* kappa = k1 r_max^2 about the image's own r_max, defined for every lens; p = -kappa / (1 +
+    kappa) only while kappa > -1, i.e. while the singular circle lies beyond the frame's corners.
+    A circular fisheye's model was estimated in a disc (out.searchRadius), where p is defined; for
+    the frame its p is NaN ("not defined") when its singular circle is inside the frame. */
+    report.imageCircleRadius = out.imageCircleRadius;
+    if (out.searchRadius > 0)
+        report.rMax = maxRadius(out.imageSize, chosen.model.center);
+    const double toFrame = (report.rMax / out.rMax) * (report.rMax / out.rMax);
+    report.kappa = chosen.model.k1 * report.rMax * report.rMax;
+    report.kappaStd = kappaStd * toFrame;
+    if (out.searchRadius > 0)
+    {
+        const bool defined = report.kappa > -1.0;
+        report.p = defined ? -report.kappa / (1.0 + report.kappa) : std::numeric_limits<double>::quiet_NaN();
+        report.pStd = defined ? report.kappaStd * (1.0 + report.p) * (1.0 + report.p)
+                              : std::numeric_limits<double>::quiet_NaN();
+    }
 }
 
 } // namespace detail

@@ -8,7 +8,8 @@ namespace cv {
 namespace ld {
 
 EstimationReport::EstimationReport()
-    : linesFound(false), rMax(0), p0(0), p(0), k1(0), error0(0), error(0), numEdgePoints(0), numLines(0), numPoints(0),
+    : linesFound(false), rMax(0), p0(0), p(0), k1(0), kappa(0), kappaStd(0), searchRadius(0), imageCircleRadius(0),
+      error0(0), error(0), numEdgePoints(0), numLines(0), numPoints(0),
       refinedBy(REFINE_NEWTON), fittedModel(MODEL_K1), pStd(0), cornerStd(0), k2Std(0), reliable(false)
 {
 }
@@ -38,6 +39,26 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     report.imageSize = size;
     const Point2d center = imageCenter(size);
     report.rMax = maxRadius(size, center);
+    // A circular fisheye: the picture ends on its image circle. The estimate keeps the edge points
+    // of the disc of kImageCircleDisc of it and measures p about the disc's radius, where the lens
+    // has a p even when its singular circle lies inside the frame (frame_edges.cpp says why).
+    const double circle = detail::imageCircleRadius(image, params.cannySigma);
+    const double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
+    if (searchRadius > 0)
+    {
+        size_t kept = 0;
+        for (size_t i = 0; i < points.size(); ++i)
+            if (norm(Point2d(points[i]) - center) < searchRadius)
+            {
+                points[kept] = points[i];
+                orientations[kept] = orientations[i];
+                ++kept;
+            }
+        points.resize(kept);
+        orientations.resize(kept);
+    }
+    report.imageCircleRadius = circle;
+    report.searchRadius = searchRadius > 0 ? searchRadius : report.rMax;
     report.numEdgePoints = (int)points.size();
     report.timings.edges = detail::nowMs() - t;
     if (points.empty())
@@ -45,7 +66,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
 
     // Stage 2
     t = detail::nowMs();
-    const detail::HoughInput houghInput(points, orientations, size);
+    const detail::HoughInput houghInput(points, orientations, size, searchRadius);
     HoughResult hough = detail::houghDivisionLines(houghInput, params);
     for (EstimationParams chunk; detail::nextSearchChunk(hough.pValues, hough.p0, params, chunk);)
     {
@@ -60,7 +81,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     report.timings.hough = detail::nowMs() - t;
 
     t = detail::nowMs();
-    const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, report.rMax);
+    const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, houghInput.rMax);
     // The cosines and sines of the orientations are the Hough input's centred normals: computed
     // once (38000 points: 1.1 ms of trigonometry serially).
     const detail::AssociationInput edges(houghInput.pts, houghInput.centered.nx, houghInput.centered.ny);
@@ -77,7 +98,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         std::vector<detail::ImageLines> images(1);
         images[0].edges = &edges;
         images[0].lines = std::move(ls);
-        detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, params);
+        detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, params, searchRadius);
+        o.imageCircleRadius = circle;
         return std::make_pair(std::move(o), std::move(images[0].lines));
     };
     auto outcome = stage3(std::move(lines), hough.p0);
@@ -87,6 +109,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     report.lines = std::move(lines);
     report.evidence.peakProminence = detail::peakProminence(hough.scores, hough.coarseScores);
     detail::fillReport(report, out, params);
+    if (circle > 0)
+        report.warnings.push_back(detail::imageCircleNote(report, out.chosen.model));
     report.timings.total = detail::nowMs() - tStart;
     return out.chosen.model;
 }

@@ -116,6 +116,108 @@ int dropFrameEdges(InputArray imageIn, std::vector<Point2f>& points, std::vector
     return dropped;
 }
 
+namespace {
+
+/* The image circle of a circular fisheye. Its surround is black (near black and flat, as a frame
+strip is), and the picture inside it ends on a circle about the lens's axis. The rim is the
+strongest curved edge of such a photo and no scene line; the picture near it, at and beyond 90
+degrees from the axis, is where the division model's correction goes to infinity (its singular
+circle, 1 + k1 r^2 = 0, lies near the rim: a lens of 180 degrees has it on the rim). */
+//! Rays marched from the frame's border towards the centre.
+const int kCircleRays = 720;
+/** The share of rays that must meet the dark surround: a circle cut by the frame's top and bottom
+(a "full-height" fisheye) still gives about half of them, the dark corners of vignetting or of a
+night sky much fewer. */
+const double kMinCircleRays = 0.25;
+/** The surround's inner rim is one circle about the image centre: the median absolute deviation of
+the rim radii is at most this fraction of their median. A circle a few pixels off the centre or
+slightly elliptic stays within it; the inner rims of letterbox bars (1 / sin of the ray's angle)
+or of dark content do not. */
+const double kCircleTolerance = 0.02;
+
+} // namespace
+
+/* Why the estimate uses the disc of kImageCircleDisc = 0.8 of the rim's radius. The division
+model's singular circle is the horizon, 90 degrees from the axis (the corrected radius goes to
+infinity there); p is defined about a radius inside it, and the search reaches p = 20, a singular
+circle 1.026 times that radius. Measured in the disc of 0.8 of the image circle, every lens whose
+horizon lies beyond 0.82 of the rim's radius is expressed: an equidistant lens of up to 2 x 90 /
+0.82 = 220 degrees, the widest fisheyes made. The disc also leaves out the rim itself, with the
+reach of stage 1's Gaussian, and the outermost ring, where a real fisheye departs most from any
+one-parameter model. */
+double imageCircleRadius(InputArray imageIn, double sigma)
+{
+    const Mat image = imageIn.getMat();
+    if (image.empty() || image.rows < 16 || image.cols < 16 || image.channels() == 2 || image.channels() > 4)
+        return 0;
+    Mat grey;
+    if (image.channels() == 1)
+        image.convertTo(grey, CV_32F);
+    else
+    {
+        Mat f;
+        image.convertTo(f, CV_32F);
+        cvtColor(f, grey, image.channels() == 4 ? COLOR_BGRA2GRAY : COLOR_BGR2GRAY);
+    }
+    double lo = 0, range = image.depth() == CV_8U ? 255.0 : image.depth() == CV_16U ? 65535.0 : 0.0;
+    if (range == 0.0)
+    {
+        double hi = 0;
+        minMaxLoc(grey, &lo, &hi);
+        range = hi - lo;
+        if (!(range > 0))
+            return 0;
+    }
+    const double dark = lo + kExtremeFraction * range;
+    // The four corners first (a patch of each): a frame with a lit corner has no image circle, and
+    // the test costs nothing on the photos that do not.
+    const int patch = std::max(4, std::min(image.cols, image.rows) / 50);
+    for (int k = 0; k < 4; ++k)
+    {
+        const Rect r((k & 1) ? image.cols - patch : 0, (k & 2) ? image.rows - patch : 0, patch, patch);
+        if (mean(grey(r))[0] > dark)
+            return 0;
+    }
+    Mat smooth;
+    GaussianBlur(grey, smooth, Size(), std::max(0.5, sigma));
+    const Point2d c = imageCenter(image.size());
+    const double band = 3.0 * sigma + 1.0; // the surround is wider than a frame strip's edge reach
+    std::vector<double> rims;
+    for (int k = 0; k < kCircleRays; ++k)
+    {
+        const double a = 2 * CV_PI * k / kCircleRays, dx = std::cos(a), dy = std::sin(a);
+        double exit = std::numeric_limits<double>::infinity();
+        if (dx > 1e-12) exit = std::min(exit, (image.cols - 1 - c.x) / dx);
+        if (dx < -1e-12) exit = std::min(exit, -c.x / dx);
+        if (dy > 1e-12) exit = std::min(exit, (image.rows - 1 - c.y) / dy);
+        if (dy < -1e-12) exit = std::min(exit, -c.y / dy);
+        auto at = [&](double t) {
+            const int x = std::min(image.cols - 1, std::max(0, (int)std::lround(c.x + t * dx)));
+            const int y = std::min(image.rows - 1, std::max(0, (int)std::lround(c.y + t * dy)));
+            return smooth.at<float>(y, x);
+        };
+        double t = std::floor(exit);
+        if (at(t) > dark)
+            continue; // the ray leaves the frame through the picture
+        while (t > 0 && at(t) <= dark)
+            t -= 1.0;
+        if (t > 0 && exit - t >= band)
+            rims.push_back(t);
+    }
+    if ((double)rims.size() < kMinCircleRays * kCircleRays)
+        return 0;
+    std::vector<double> sorted = rims;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double radius = sorted[sorted.size() / 2];
+    for (double& r : sorted)
+        r = std::abs(r - radius);
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double mad = sorted[sorted.size() / 2];
+    if (mad > kCircleTolerance * radius || radius < 0.1 * std::min(image.cols, image.rows))
+        return 0;
+    return radius;
+}
+
 } // namespace detail
 } // namespace ld
 } // namespace cv

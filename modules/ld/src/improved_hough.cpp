@@ -21,7 +21,7 @@ std::vector<double> pGrid(const EstimationParams& params)
     return grid;
 }
 
-HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSize_)
+HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSize_, double searchRadius)
     : imageSize(imageSize_)
 {
     checkImageSize(imageSize, "imageSize");
@@ -34,7 +34,7 @@ HoughInput::HoughInput(InputArray points, InputArray orientations, Size imageSiz
         if (!std::isfinite(pts[i].x) || !std::isfinite(pts[i].y) || !std::isfinite(angles[i]))
             CV_Error_(Error::StsBadArg, ("point %d or its orientation is not finite", (int)i));
     center = imageCenter(imageSize);
-    rMax = maxRadius(imageSize, center);
+    rMax = searchRadius > 0 ? searchRadius : maxRadius(imageSize, center);
     centered = centerEdges(pts, angles, center);
 }
 

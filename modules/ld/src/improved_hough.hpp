@@ -12,7 +12,9 @@ namespace detail {
 //! Validated Hough input: points, orientations and their centred form.
 struct HoughInput
 {
-    HoughInput(InputArray points, InputArray orientations, Size imageSize);
+    /** @p searchRadius: the radius that stands for r_max in p (a circular fisheye's disc,
+    kImageCircleDisc of its image circle); 0 (default) is the r_max of the image. */
+    HoughInput(InputArray points, InputArray orientations, Size imageSize, double searchRadius = 0);
     //! Every @p step-th point of this input, in order (the coarse pass of coarseToFineSearch).
     HoughInput everyNthPoint(int step) const;
     Size imageSize;

@@ -41,6 +41,15 @@ Returns how many were dropped. */
 int dropFrameEdges(InputArray image, std::vector<Point2f>& points, std::vector<float>& orientations, double sigma,
                    double maxAngleDeg);
 
+/** The radius of a circular fisheye's image circle about the image centre, or 0 when the frame
+has none: the frame's corners are flat near-black (as a border strip is, see dropFrameEdges), and
+the dark surround, marched inwards along rays from the centre, ends on a circle about the centre
+(frame_edges.cpp gives the tests). Inside that circle lies the picture; its rim is no scene edge. */
+double imageCircleRadius(InputArray image, double sigma);
+/** How much of a detected image circle's radius the estimate uses: the disc whose edge points
+it keeps and whose radius stands for r_max in p (frame_edges.cpp says why 0.8). */
+const double kImageCircleDisc = 0.8;
+
 //! Validates the parameters and the image size the Hough stage works on.
 void checkImageSize(Size imageSize, const char* argName);
 

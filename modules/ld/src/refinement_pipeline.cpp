@@ -388,12 +388,16 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
 } // namespace
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params)
+                           const EstimationParams& params, double searchRadius)
 {
     Stage3Outcome out;
     out.imageSize = size;
+    out.searchRadius = searchRadius;
     const Point2d center = imageCenter(size);
-    const double rMax = maxRadius(size, center);
+    const double rMax = searchRadius > 0 ? searchRadius : maxRadius(size, center);
+    // r_max about another centre (the extended models'): in a disc, the disc's radius stays the
+    // radius of p, since the picture ends there, not at the frame's corners.
+    auto radiusAbout = [&](Point2d c) { return searchRadius > 0 ? searchRadius : maxRadius(size, c); };
     const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, rMax);
     const bool k1WithCeres = params.refineMethod == REFINE_CERES;
     auto refineK1 = [&](const std::vector<DetectedLine>& ls, double pStart) {
@@ -508,13 +512,13 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         // rounds: the fallback below takes over, and later rounds would start from nonsense.
         auto runsOff = [&](const DivisionModel& m) {
             return !std::isfinite(m.k1) || cv::norm(m.center - center) / rMax > kMaxCentreShift ||
-                   !m.isOneToOne(maxRadius(size, m.center));
+                   !m.isOneToOne(radiusAbout(m.center));
         };
         for (int round = 0; round <= kMaxAssociationRounds; ++round)
         {
             std::vector<DetectedLine> current = pooled(ext);
             const RefinementResult robust = refineDivisionModelCeres(current, model, size, params.model, params,
-                                                                     robustScale(current, model), false);
+                                                                     robustScale(current, model), false, searchRadius);
             iterations += robust.iterations;
             if (runsOff(robust.model))
             {
@@ -522,7 +526,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 break;
             }
             dropInconsistentLines(ext, robust.model);
-            res = refineDivisionModelCeres(pooled(ext), robust.model, size, params.model, params, 0.0, false);
+            res = refineDivisionModelCeres(pooled(ext), robust.model, size, params.model, params, 0.0, false,
+                                           searchRadius);
             iterations += res.iterations;
             if (runsOff(res.model))
                 break;
@@ -547,7 +552,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         res.error0 = straightnessError(pooled(ext), model0);
         out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
-        const double extRMax = maxRadius(size, res.model.center);
+        const double extRMax = radiusAbout(res.model.center);
         if (!std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax))
         {
             out.warnings.push_back(format(

@@ -30,7 +30,9 @@ struct Stage3Outcome
     RefinementResult newton, ceres; //!< each solver's run (iterations 0 when it did not run)
     int producedBy = REFINE_NEWTON; //!< REFINE_NEWTON or REFINE_CERES: the solver of `chosen`
     int modelKind = MODEL_K1;       //!< the model of `chosen` (MODEL_K1 after a fallback)
-    double rMax = 0;                //!< r_max about the chosen model's centre
+    double rMax = 0;                //!< r_max about the chosen model's centre (the disc's radius in a disc)
+    double searchRadius = 0;        //!< the disc's radius p was measured about (0: the whole frame)
+    double imageCircleRadius = 0;   //!< the circular fisheye's image circle it lies in (0: none)
     //! Each final line's own preferred p (NaN where it has no minimum),
     //! over all images in order.
     std::vector<double> lineP;
@@ -47,10 +49,11 @@ struct Stage3Outcome
 
 /** Stage 3 on the lines of every image together, starting from the grid value @p p0 about the
 image centre of @p size: see refinement_pipeline.cpp for the rules. @p pSearched is the range of p
-the Hough stage searched (the runaway rule). Throws "no lines found" (StsObjectNotFound) when the
+the Hough stage searched (the runaway rule); p is about @p searchRadius (a circular fisheye's disc,
+see HoughInput), or about the image's r_max when it is 0. Throws "no lines found" (StsObjectNotFound) when the
 lines are not straight lines under one distortion. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params);
+                           const EstimationParams& params, double searchRadius = 0);
 
 /** Fills @p report from stage 3's outcome: the model's fields (p, k1, E, lines' counts, which
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).
@@ -58,6 +61,11 @@ report.lines (final), p0, pValues, houghScores and imageSize must already be set
 report.evidence.peakProminence, when the caller knows the curve better than houghScores shows it
 (the coarse pass), else -1. */
 void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params);
+
+/** The note an estimate of a circular fisheye carries: the image circle found, the disc used,
+kappa, and where the model's singular circle lies (inside the frame: no p, the correction is
+defined inside it and framed to a field of view). */
+String imageCircleNote(const EstimationReport& report, const DivisionModel& model);
 
 /** The relief of a Hough score curve, 1 - lowest / best (0 for an empty one); where @p scores has
 gaps (the coarse-to-fine search), @p coarse (HoughResult::coarseScores) and interpolation fill them. */

@@ -52,12 +52,22 @@ namespace {
 //! Cap on the size of the inverse table of a map (see initUndistortDivisionMap).
 const double kMaxTableEntries = 1 << 20;
 
+/** A model whose singular circle lies inside the frame (a circular fisheye) corrects the picture
+inside that circle: accepted when its radial map increases all the way to the circle, so that every
+corrected radius has one source there. */
+bool correctsInsideHorizon(const DivisionModel& model, double rMax)
+{
+    const double horizon = singularRadius(model);
+    return std::isfinite(model.k1) && std::isfinite(model.k2) && std::isfinite(model.center.x) &&
+           std::isfinite(model.center.y) && horizon <= rMax && model.monotonicRadius() >= horizon * (1 - 1e-12);
+}
+
 void checkModel(const DivisionModel& model, Size imageSize)
 {
     if (imageSize.width <= 0 || imageSize.height <= 0)
         CV_Error_(Error::StsBadSize, ("image size must be positive, got %dx%d", imageSize.width, imageSize.height));
     const double rMax = maxRadius(imageSize, model.center);
-    if (!model.isOneToOne(rMax))
+    if (!model.isOneToOne(rMax) && !correctsInsideHorizon(model, rMax))
         CV_Error_(Error::StsBadArg, ("the model (k1 = %g, k2 = %g, centre (%g, %g)) is not one-to-one on a %dx%d "
                                      "image (p = %g; p must be > -0.5 and the radial map increasing up to r_max = %g)",
                                      model.k1, model.k2, model.center.x, model.center.y, imageSize.width,
@@ -93,6 +103,8 @@ Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double
     const Size out = outputSize(imageSize, newImageSize);
     if (!std::isfinite(alpha) || alpha > 1.0)
         CV_Error_(Error::StsOutOfRange, ("alpha must be negative (model's own framing) or in [0, 1], got %g", alpha));
+    if (singularRadius(model) <= maxRadius(imageSize, model.center))
+        return getUndistortedFramingFov(model, imageSize, kDefaultFovDeg, newImageSize);
     const Point2d c = model.center;
     double scale = 1.0; // corrected pixels per output pixel
     Point2d cOut;
@@ -143,14 +155,46 @@ Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double
                    0, 0, 1);
 }
 
+Matx33d getUndistortedFramingFov(const DivisionModel& model, Size imageSize, double fovDeg, Size newImageSize)
+{
+    checkModel(model, imageSize);
+    const Size out = outputSize(imageSize, newImageSize);
+    if (!(fovDeg > 0.0 && fovDeg < 180.0))
+        CV_Error_(Error::StsOutOfRange, ("the field of view must be in (0, 180) degrees, got %g", fovDeg));
+    const double horizon = singularRadius(model);
+    if (!std::isfinite(horizon))
+        CV_Error_(Error::StsBadArg, ("the model (k1 = %g, k2 = %g) has no singular circle, so no horizon to measure a "
+                                     "field of view from: frame it with getUndistortedFraming (alpha)",
+                                     model.k1, model.k2));
+    // The pinhole focal length of an equidistant lens whose 90 degrees fall on the horizon.
+    const double f = 2.0 * horizon / CV_PI;
+    const double shown = f * std::tan(0.5 * fovDeg * CV_PI / 180.0); // corrected radius at the half diagonal
+    const Point2d cOut = imageCenter(out), c = model.center;
+    const double scale = shown / std::hypot(cOut.x, cOut.y); // corrected pixels per output pixel
+    return Matx33d(1.0 / scale, 0, cOut.x - c.x / scale,
+                   0, 1.0 / scale, cOut.y - c.y / scale,
+                   0, 0, 1);
+}
+
 void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1type, OutputArray map1,
                               OutputArray map2, double alpha, Size newImageSize)
+{
+    initUndistortDivisionMapWithFraming(model, imageSize, getUndistortedFraming(model, imageSize, alpha, newImageSize),
+                                        newImageSize, m1type, map1, map2);
+}
+
+void initUndistortDivisionMapWithFraming(const DivisionModel& model, Size imageSize, const Matx33d& H,
+                                         Size newImageSize, int m1type, OutputArray map1, OutputArray map2)
 {
     if (m1type != CV_32FC1 && m1type != CV_32FC2 && m1type != CV_16SC2)
         CV_Error_(Error::StsUnsupportedFormat, ("m1type must be CV_32FC1, CV_32FC2 or CV_16SC2, got %s",
                                                 typeToString(m1type).c_str()));
-    const Matx33d H = getUndistortedFraming(model, imageSize, alpha, newImageSize);
+    checkModel(model, imageSize);
     const Size out = outputSize(imageSize, newImageSize);
+    if (!(H(0, 0) > 0) || !std::isfinite(H(0, 0)) || H(1, 1) != H(0, 0) || H(0, 1) != 0 || H(1, 0) != 0 ||
+        H(2, 0) != 0 || H(2, 1) != 0 || H(2, 2) != 1 || !std::isfinite(H(0, 2)) || !std::isfinite(H(1, 2)))
+        CV_Error(Error::StsBadArg, "the framing must be a positive scale and a shift, [s 0 tx; 0 s ty; 0 0 1] (as "
+                                   "getUndistortedFraming makes)");
     const double scale = 1.0 / H(0, 0);
     // H takes a corrected point x^ to the output pixel q = x^ / scale + H(.,2), so the pixel q
     // shows x^ = scale (q - H(.,2)); rel is x^ minus the centre.

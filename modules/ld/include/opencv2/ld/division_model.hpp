@@ -45,7 +45,9 @@ public:
     CV_WRAP static DivisionModel fromPWithCenter(double p, Point2d center, double rMax);
 
     //! p of this model (Equation 5) for the given r_max. With k2 != 0, p is still the relative
-    //! change of r_max: p = 1 / (1 + k1 r_max^2 + k2 r_max^4) - 1.
+    //! change of r_max: p = 1 / (1 + k1 r_max^2 + k2 r_max^4) - 1. NaN when the model's singular
+    //! circle lies within r_max (1 + k1 r_max^2 + k2 r_max^4 <= 0: a circular fisheye), where r_max
+    //! has no corrected radius and p no meaning; kappa = k1 r_max^2 describes such a lens.
     CV_WRAP double toP(double rMax) const;
     //! p of this model for an image of this size (r_max measured from this model's centre).
     CV_WRAP double pForImage(Size imageSize) const;
@@ -80,6 +82,11 @@ public:
     CV_PROP_RW double k2;
     CV_PROP_RW Point2d center;
 };
+
+/** @brief The radius of the model's singular circle, where 1 + k1 r^2 + k2 r^4 = 0 and the corrected
+radius goes to infinity (the horizon, 90 degrees from the axis): 1 / sqrt(-k1) for k2 = 0 and
+k1 < 0; infinity when there is none (k1 >= 0 and k2 >= 0). Below r_max for a circular fisheye. */
+CV_EXPORTS_W double singularRadius(const DivisionModel& model);
 
 //! FileStorage support: `fs << "model" << model;` and `fs["model"] >> model;`.
 CV_EXPORTS void write(FileStorage& fs, const String& name, const DivisionModel& model);

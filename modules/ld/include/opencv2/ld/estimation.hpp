@@ -58,9 +58,17 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
     CV_PROP_RW bool linesFound;     //!< false: no usable line, the estimate threw "no lines found"
     CV_PROP_RW Size imageSize;
     CV_PROP_RW double rMax;         //!< r_max of the image about the centre
-    CV_PROP_RW double p0;           //!< best p of the Hough grid
-    CV_PROP_RW double p;            //!< refined p
+    CV_PROP_RW double p0;           //!< best p of the Hough grid (p about searchRadius)
+    /** refined p (Equation 5, about rMax); NaN when the lens has no p: its singular circle lies
+    inside the frame (kappa <= -1, a circular fisheye), see kappa */
+    CV_PROP_RW double p;
     CV_PROP_RW double k1;           //!< refined k1
+    CV_PROP_RW double kappa;        //!< k1 r_max^2 about rMax: defined for every lens (p = -kappa / (1 + kappa))
+    CV_PROP_RW double kappaStd;     //!< standard deviation of kappa
+    /** the radius p0, pValues, the Hough curve and the evidence's p are measured about: rMax, or
+    for a circular fisheye the disc of 0.8 of its image circle that the estimate used */
+    CV_PROP_RW double searchRadius;
+    CV_PROP_RW double imageCircleRadius; //!< a circular fisheye's image circle (px about the centre); 0 when none
     CV_PROP_RW double error0;       //!< E(p0), px^2 (Equation 11)
     CV_PROP_RW double error;        //!< E(p), px^2
     CV_PROP_RW int numEdgePoints;   //!< edge points from stage 1
@@ -76,7 +84,7 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
     CV_PROP_RW StageTimings timings;
     CV_PROP_RW int refinedBy;      //!< the RefineMethod whose solver produced the model (NEWTON or CERES)
     CV_PROP_RW int fittedModel;    //!< the DistortionModelKind of the model returned (MODEL_K1 after a fallback)
-    CV_PROP_RW double pStd;        //!< standard deviation of p (doc/confidence.md)
+    CV_PROP_RW double pStd;        //!< standard deviation of p (doc/confidence.md); NaN where p is
     CV_PROP_RW double cornerStd;   //!< what one pStd moves the farthest corner's source pixel by, px
     CV_PROP_RW Point2d centerStd;  //!< standard deviation of the centre (extended models; 0 for k1)
     CV_PROP_RW double k2Std;       //!< standard deviation of k2 (MODEL_K1K2_CENTER; 0 otherwise)

@@ -11,6 +11,10 @@ namespace ld {
 //! @addtogroup ld
 //! @{
 
+/** The field of view a model with its singular circle inside the frame (a circular fisheye) is
+framed to by default, across the output's diagonal, in degrees (see getUndistortedFramingFov). */
+const double kDefaultFovDeg = 120.0;
+
 /** @brief Where the corrected image is framed: a 3x3 matrix that maps corrected model
 coordinates (those of DivisionModel::undistortPoint) to pixels of the output image.
 
@@ -22,9 +26,33 @@ coordinates (those of DivisionModel::undistortPoint) to pixels of the output ima
   1 scales so that every input pixel is in the output (black outside); values in between
   interpolate the scale.
 @param newImageSize output size; Size() means imageSize.
+
+A model whose singular circle lies inside the frame (singularRadius() below r_max: a circular
+fisheye, kappa <= -1) corrects only the picture inside that circle, and its corrected image has no
+border to frame by: it is framed to the field of view kDefaultFovDeg, whatever alpha (which is
+still checked); getUndistortedFramingFov chooses another.
 */
 CV_EXPORTS_W Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double alpha = -1.0,
                                            Size newImageSize = Size());
+
+/** @brief Framing of the corrected image by field of view, for a model whose singular circle lies in
+the frame (a circular fisheye).
+
+The division model's corrected radius goes to infinity at its singular circle r_s (singularRadius):
+that circle is the horizon, 90 degrees from the lens's axis. The angle theta of the other corrected
+radii is that of a pinhole camera of focal length f = 2 r_s / pi, the focal length of an
+equidistant fisheye (r = f theta) whose 90 degrees fall on r_s: the output's half diagonal shows
+theta = fovDeg / 2, i.e. the corrected radius f tan(fovDeg / 2), about the output's centre. The
+angles are those of an equidistant lens; other projections (equisolid, stereographic) differ by
+a few degrees at 120.
+@param model a one-parameter or k1k2 model with a finite singularRadius().
+@param imageSize size of the distorted input; @param fovDeg in (0, 180).
+@param newImageSize output size; Size() means imageSize.
+@throws cv::Exception StsBadArg when the model has no singular circle (no horizon to measure
+  angles from: use getUndistortedFraming), StsOutOfRange for fovDeg outside (0, 180).
+*/
+CV_EXPORTS_W Matx33d getUndistortedFramingFov(const DivisionModel& model, Size imageSize, double fovDeg,
+                                              Size newImageSize = Size());
 
 /** @brief Maps for cv::remap that undistort an image (§5, Algorithm 3).
 
@@ -32,7 +60,8 @@ For each output pixel, the corrected point (through the framing of getUndistorte
 taken back to the distorted image through a 1-D table of the inverse radial map (§5). Pixels with no source get
 coordinates outside the input, so remap's border handling paints them.
 
-@param model the distortion model (must be one-to-one on the image: isOneToOne(r_max)).
+@param model the distortion model (must be one-to-one on the image, isOneToOne(r_max), or inside
+  its singular circle when that lies in the frame; output pixels beyond the horizon have no source).
 @param imageSize size of the distorted input.
 @param m1type CV_32FC1 (map1 = x, map2 = y), CV_32FC2 (map1 = xy, map2 empty) or CV_16SC2
   (fixed point, as cv::convertMaps makes).
@@ -42,6 +71,13 @@ coordinates outside the input, so remap's border handling paints them.
 CV_EXPORTS_W void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1type,
                                            OutputArray map1, OutputArray map2, double alpha = -1.0,
                                            Size newImageSize = Size());
+
+/** @brief initUndistortDivisionMap with a framing of the caller's: @p framing maps corrected model
+coordinates to output pixels (getUndistortedFraming, getUndistortedFramingFov, or any scale and
+shift of that form), as cv::initUndistortRectifyMap takes a new camera matrix. */
+CV_EXPORTS_W void initUndistortDivisionMapWithFraming(const DivisionModel& model, Size imageSize,
+                                                      const Matx33d& framing, Size newImageSize, int m1type,
+                                                      OutputArray map1, OutputArray map2);
 
 /** @brief Stage 4: the undistorted image.
 
