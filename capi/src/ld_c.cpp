@@ -402,6 +402,7 @@ ld_undistort_options defaultOptions()
     o.output_height = 0;
     o.interpolation = LD_INTERP_LINEAR;
     o.border_value = 0.0;
+    o.fov_deg = cv::ld::kDefaultFovDeg;
     return o;
 }
 
@@ -474,6 +475,10 @@ void writeReport(ld_report* out, const cv::ld::EstimationReport& r, const cv::ld
     v.center_std_x = r.centerStd.x;
     v.center_std_y = r.centerStd.y;
     v.k2_std = r.k2Std;
+    v.kappa = r.kappa;
+    v.kappa_std = r.kappaStd;
+    v.image_circle_radius = r.imageCircleRadius;
+    v.search_radius = r.searchRadius;
     v.time_edges_ms = r.timings.edges;
     v.time_hough_ms = r.timings.hough;
     v.time_association_ms = r.timings.association;
@@ -494,6 +499,7 @@ const cv::ld::DetectedLine& lineAt(const ld_result* result, size_t index)
 struct Framing
 {
     double alpha;
+    double fovDeg;
     cv::Size outSize;
     int interpolation;
     double border;
@@ -511,8 +517,15 @@ Framing framingOf(const ld_undistort_options* options, cv::Size inSize)
     if (o.output_width < 0 || o.output_height < 0)
         fail(LD_ERROR_BAD_SIZE, "options->output_width and options->output_height must be >= 0 (0: the input's), got "
                                 "%d x %d", o.output_width, o.output_height);
+    requireFinite(o.fov_deg, "options->fov_deg");
+    if (o.fov_deg == 0.0)
+        o.fov_deg = cv::ld::kDefaultFovDeg;
+    if (!(o.fov_deg > 0.0 && o.fov_deg < 180.0))
+        fail(LD_ERROR_OUT_OF_RANGE, "options->fov_deg must be in (0, 180) degrees (0: the default, 120), got %g",
+             o.fov_deg);
     Framing f;
     f.alpha = o.alpha;
+    f.fovDeg = o.fov_deg;
     f.outSize = cv::Size(o.output_width ? o.output_width : inSize.width,
                          o.output_height ? o.output_height : inSize.height);
     checkImageDims(f.outSize.width, f.outSize.height, "options->output_width", "options->output_height");
@@ -539,8 +552,12 @@ ld_undistorter* makeUndistorter(const cv::ld::DivisionModel& model, cv::Size inS
         // converting once here gives the same pixels faster and in less memory. Nearest rounds
         // float maps but truncates fixed ones, and fixed coordinates stop at 32767.
         const bool fixed = f.interpolation != LD_INTERP_NEAREST && inSize.width < 32000 && inSize.height < 32000;
-        cv::ld::initUndistortDivisionMap(model, inSize, fixed ? CV_16SC2 : CV_32FC1, u->map1, u->map2, f.alpha,
-                                         f.outSize);
+        // A circular fisheye has no border to frame by: its field of view frames it.
+        const bool circular = cv::ld::singularRadius(model) <= cv::ld::maxRadius(inSize, model.center);
+        const cv::Matx33d framing = circular ? cv::ld::getUndistortedFramingFov(model, inSize, f.fovDeg, f.outSize)
+                                             : cv::ld::getUndistortedFraming(model, inSize, f.alpha, f.outSize);
+        cv::ld::initUndistortDivisionMapWithFraming(model, inSize, framing, f.outSize, fixed ? CV_16SC2 : CV_32FC1,
+                                                    u->map1, u->map2);
     }
     catch (...)
     {

@@ -376,6 +376,10 @@ type Report struct {
 	AtRangeEnd, Reliable                       bool
 	// CenterStdX, CenterStdY (px) and K2Std: standard deviations of the extended models' unknowns.
 	CenterStdX, CenterStdY, K2Std float64
+	// Kappa = k1 r_max^2, defined for every lens; a circular fisheye (singular circle inside the
+	// frame, Kappa <= -1) has no p: P and PStd are NaN. ImageCircleRadius is its image circle (0:
+	// none), SearchRadius the radius P0 and the Hough curve's p are about.
+	Kappa, KappaStd, ImageCircleRadius, SearchRadius float64
 }
 
 // Line is a detected line: cos(Angle) x + sin(Angle) y + Distance = 0 in corrected coordinates
@@ -443,6 +447,8 @@ func copyResult(res *C.ld_result) (*Result, error) {
 		PSearchedMin: float64(r.p_searched_min), PSearchedMax: float64(r.p_searched_max),
 		AtRangeEnd: r.at_range_end != 0, Reliable: r.reliable != 0,
 		CenterStdX: float64(r.center_std_x), CenterStdY: float64(r.center_std_y), K2Std: float64(r.k2_std),
+		Kappa: float64(r.kappa), KappaStd: float64(r.kappa_std), ImageCircleRadius: float64(r.image_circle_radius),
+		SearchRadius: float64(r.search_radius),
 	}
 	var n C.size_t
 	if err := call(func() C.ld_status { return C.ld_result_line_count(res, &n) }); err != nil {
@@ -509,6 +515,7 @@ type UndistortOptions struct {
 	OutputWidth, OutputHeight int     // 0: the input's
 	Interpolation             Interpolation
 	BorderValue               float64
+	FovDeg                    float64 // a circular fisheye's field of view, degrees (0: 120)
 }
 
 // DefaultUndistortOptions are the library's defaults.
@@ -520,7 +527,7 @@ func DefaultUndistortOptions() UndistortOptions {
 	}
 	return UndistortOptions{Alpha: float64(c.alpha), OutputWidth: int(c.output_width),
 		OutputHeight: int(c.output_height), Interpolation: Interpolation(c.interpolation),
-		BorderValue: float64(c.border_value)}
+		BorderValue: float64(c.border_value), FovDeg: float64(c.fov_deg)}
 }
 
 func (o *UndistortOptions) toC() C.ld_undistort_options {
@@ -528,6 +535,7 @@ func (o *UndistortOptions) toC() C.ld_undistort_options {
 	c.struct_size = C.size_t(unsafe.Sizeof(c))
 	c.alpha, c.output_width, c.output_height = C.double(o.Alpha), C.int(o.OutputWidth), C.int(o.OutputHeight)
 	c.interpolation, c.border_value = C.int(o.Interpolation), C.double(o.BorderValue)
+	c.fov_deg = C.double(o.FovDeg)
 	return c
 }
 

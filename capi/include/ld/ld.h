@@ -261,6 +261,13 @@ typedef struct ld_report {
     double center_std_x;         /**< standard deviation of the centre, px (extended models; 0 for k1) */
     double center_std_y;
     double k2_std;               /**< standard deviation of k2 (LD_MODEL_K1K2_CENTER; 0 otherwise) */
+    /* Appended (ABI rule 2). A circular fisheye: its singular circle lies inside the frame, so it
+     * has no p (p and p_std are NaN) and kappa describes it; p0 and the Hough curve are then p
+     * about search_radius, the disc of the image circle the estimate used. */
+    double kappa;                /**< k1 r_max^2 (p = -kappa / (1 + kappa) where kappa > -1) */
+    double kappa_std;            /**< standard deviation of kappa */
+    double image_circle_radius;  /**< a circular fisheye's image circle, px about the centre; 0: none */
+    double search_radius;        /**< the radius p0 and the Hough curve's p are about (r_max, or the disc) */
 } ld_report;
 
 /** Opaque, immutable outcome of an estimate: the report, the lines and their points, the Hough
@@ -341,6 +348,11 @@ typedef struct ld_undistort_options {
     int output_height;  /**< 0: the input's */
     int interpolation;  /**< an ld_interpolation (LD_INTERP_LINEAR) */
     double border_value; /**< value of every channel where no input pixel maps (0) */
+    /* Appended (ABI rule 2): */
+    double fov_deg;     /**< a model whose singular circle lies inside the frame (a circular fisheye,
+                             kappa <= -1) is framed to this field of view across the output's
+                             diagonal, in (0, 180) degrees; 0 (as a zeroed struct has it) means the
+                             default, 120; alpha then does not apply */
 } ld_undistort_options;
 
 /** Sets the defaults; options->struct_size must be set first. */

@@ -577,6 +577,12 @@ class Report:
     center_std_x: float       #: standard deviation of the centre, px (extended models)
     center_std_y: float
     k2_std: float             #: standard deviation of k2 (k1k2-center)
+    #: k1 r_max^2, defined for every lens; a circular fisheye (singular circle inside the frame,
+    #: kappa <= -1) has no p: p and p_std are NaN
+    kappa: float
+    kappa_std: float
+    image_circle_radius: float  #: a circular fisheye's image circle, px (0: none)
+    search_radius: float      #: the radius p0 and the Hough curve's p are about
 
     @staticmethod
     def _from_c(r: _capi.Report) -> "Report":
@@ -827,7 +833,7 @@ def save_opencv_export(path: Union[str, "os.PathLike[str]"], model: Model, image
 # ---- undistortion ----------------------------------------------------------------------------
 
 def _options(alpha: float, output_size: Optional[Tuple[int, int]], interpolation: str,
-             border_value: float) -> _capi.UndistortOptions:
+             border_value: float, fov_deg: float = 120.0) -> _capi.UndistortOptions:
     o = _capi.new(_capi.UndistortOptions)
     _check(_library().ld_undistort_options_init(ctypes.byref(o)))
     if isinstance(alpha, (str, bytes, bool)) or not isinstance(alpha, (int, float, np.integer, np.floating)):
@@ -840,6 +846,9 @@ def _options(alpha: float, output_size: Optional[Tuple[int, int]], interpolation
     except KeyError:
         raise ValueError("interpolation must be one of %s, got %r" % (", ".join(_INTERPOLATIONS), interpolation))
     o.border_value = float(border_value)
+    if isinstance(fov_deg, (str, bytes, bool)) or not isinstance(fov_deg, (int, float, np.integer, np.floating)):
+        raise TypeError("fov_deg must be a number, got %r" % (fov_deg,))
+    o.fov_deg = float(fov_deg)
     return o
 
 
@@ -858,18 +867,20 @@ class Undistorter:
     :param output_size: (width, height) of the corrected frames (default: the input's).
     :param interpolation: "nearest", "linear", "cubic" or "lanczos4".
     :param border_value: value of every channel where no input pixel maps.
+    :param fov_deg: a circular fisheye (the model's singular circle inside the frame, kappa <= -1)
+        is framed to this field of view across the output's diagonal, in (0, 180) degrees.
 
     An Undistorter may be used from several threads at once.
     """
 
     def __init__(self, model: Model, width: int, height: int, *, alpha: float = -1.0,
                  output_size: Optional[Tuple[int, int]] = None, interpolation: str = "linear",
-                 border_value: float = 0.0) -> None:
+                 border_value: float = 0.0, fov_deg: float = 120.0) -> None:
         self._handle = None
         lib = _library()
         m = _model_arg(model)
         w, h = _size_arg((width, height), "(width, height)")
-        o = _options(alpha, output_size, interpolation, border_value)
+        o = _options(alpha, output_size, interpolation, border_value, fov_deg)
         handle = ctypes.c_void_p()
         _check(lib.ld_undistorter_create(ctypes.byref(m), w, h, ctypes.byref(o),
                                          ctypes.byref(handle)))
@@ -910,7 +921,7 @@ class Undistorter:
 
 def undistort(image: np.ndarray, model: Model, *, alpha: float = -1.0,
               output_size: Optional[Tuple[int, int]] = None, interpolation: str = "linear",
-              border_value: float = 0.0, out: Optional[np.ndarray] = None) -> np.ndarray:
+              border_value: float = 0.0, out: Optional[np.ndarray] = None, fov_deg: float = 120.0) -> np.ndarray:
     """The corrected image (stage 4 of the paper); see :class:`Undistorter` for the options.
 
     ``out``, when given, receives the result in place: its shape must be the output's
@@ -918,7 +929,7 @@ def undistort(image: np.ndarray, model: Model, *, alpha: float = -1.0,
     itself."""
     m = _model_arg(model)
     src, keep = _image_view(image, "image", writable=False)
-    o = _options(alpha, output_size, interpolation, border_value)
+    o = _options(alpha, output_size, interpolation, border_value, fov_deg)
     size = (o.output_width or src.width, o.output_height or src.height)
     if out is None:
         out = _output_like(keep, size)

@@ -129,6 +129,11 @@ class Report(ctypes.Structure):
         ("center_std_x", c_double),
         ("center_std_y", c_double),
         ("k2_std", c_double),
+        # a circular fisheye (appended)
+        ("kappa", c_double),
+        ("kappa_std", c_double),
+        ("image_circle_radius", c_double),
+        ("search_radius", c_double),
     ]
 
 
@@ -140,6 +145,7 @@ class UndistortOptions(ctypes.Structure):
         ("output_height", c_int),
         ("interpolation", c_int),
         ("border_value", c_double),
+        ("fov_deg", c_double),
     ]
 
 

@@ -45,18 +45,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     const double circle = detail::imageCircleRadius(image, params.cannySigma);
     const double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
     if (searchRadius > 0)
-    {
-        size_t kept = 0;
-        for (size_t i = 0; i < points.size(); ++i)
-            if (norm(Point2d(points[i]) - center) < searchRadius)
-            {
-                points[kept] = points[i];
-                orientations[kept] = orientations[i];
-                ++kept;
-            }
-        points.resize(kept);
-        orientations.resize(kept);
-    }
+        detail::keepDisc(points, orientations, center, searchRadius);
     report.imageCircleRadius = circle;
     report.searchRadius = searchRadius > 0 ? searchRadius : report.rMax;
     report.numEdgePoints = (int)points.size();

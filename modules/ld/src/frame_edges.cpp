@@ -218,6 +218,20 @@ double imageCircleRadius(InputArray imageIn, double sigma)
     return radius;
 }
 
+void keepDisc(std::vector<Point2f>& points, std::vector<float>& orientations, Point2d center, double radius)
+{
+    size_t kept = 0;
+    for (size_t i = 0; i < points.size(); ++i)
+        if (norm(Point2d(points[i]) - center) < radius)
+        {
+            points[kept] = points[i];
+            orientations[kept] = orientations[i];
+            ++kept;
+        }
+    points.resize(kept);
+    orientations.resize(kept);
+}
+
 } // namespace detail
 } // namespace ld
 } // namespace cv

@@ -23,6 +23,7 @@ struct ImageData
     //! The N best lines of every p of hough.pValues (the vote is exhaustive): the lines at the
     //! joint p0 come from here, not from voting that p again.
     std::vector<std::vector<HoughLine>> linesAtP;
+    double imageCircle = 0; //!< a circular fisheye's image circle in this photo (0: none)
 };
 
 std::vector<Mat> readImages(InputArrayOfArrays images)
@@ -96,15 +97,38 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         {
             CV_Error_(e.code, ("image %d of the joint estimate: %s", (int)i, e.err.c_str()));
         }
+        data[i].imageCircle = detail::imageCircleRadius(images[i], params.cannySigma);
         r.timings.edges = detail::nowMs() - t;
+    }
+    /* A circular fisheye (estimation.cpp): the photos of one camera share its image circle, so the
+    disc is one for all, from the median of the circles found; it applies when at least half the
+    photos show the circle (the others may be dark where the surround meets the picture). */
+    std::vector<double> circles;
+    for (const ImageData& d : data)
+        if (d.imageCircle > 0)
+            circles.push_back(d.imageCircle);
+    double circle = 0;
+    if (!circles.empty() && 2 * circles.size() >= n)
+    {
+        std::nth_element(circles.begin(), circles.begin() + circles.size() / 2, circles.end());
+        circle = circles[circles.size() / 2];
+    }
+    const double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
+    for (size_t i = 0; i < n; ++i)
+    {
+        EstimationReport& r = report.images[i];
+        if (searchRadius > 0)
+            detail::keepDisc(data[i].points, data[i].orientations, center, searchRadius);
+        r.imageCircleRadius = data[i].imageCircle;
+        r.searchRadius = searchRadius > 0 ? searchRadius : rMax;
         r.numEdgePoints = (int)data[i].points.size();
         joint.numEdgePoints += r.numEdgePoints;
         joint.timings.edges += r.timings.edges;
 
-        t = detail::nowMs();
+        double t = detail::nowMs();
         if (!data[i].points.empty())
         {
-            data[i].input.reset(new detail::HoughInput(data[i].points, data[i].orientations, size));
+            data[i].input.reset(new detail::HoughInput(data[i].points, data[i].orientations, size, searchRadius));
             data[i].hough = detail::houghDivisionLines(*data[i].input, params, &data[i].linesAtP);
             r.p0 = data[i].hough.p0;
             r.pValues = data[i].hough.pValues;
@@ -161,7 +185,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     joint.p0 = p0;
 
     t = detail::nowMs();
-    const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, rMax);
+    const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
     std::vector<detail::AssociationInput> edges;
     edges.reserve(n);
     for (size_t i = 0; i < n; ++i)
@@ -194,8 +218,9 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
 
     // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
     t = detail::nowMs();
-    const detail::Stage3Outcome out =
-        detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), params);
+    detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
+                                                     params, searchRadius);
+    out.imageCircleRadius = circle;
     joint.timings.refine = detail::nowMs() - t;
     const DivisionModel& model = out.chosen.model;
     for (size_t i = 0; i < n; ++i)
@@ -217,6 +242,13 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     }
     joint.evidence.peakProminence = -1;
     detail::fillReport(joint, out, params);
+    if (circle > 0)
+        joint.warnings.push_back(detail::imageCircleNote(joint, model));
+    for (EstimationReport& r : report.images)
+    {   // the frame's figures, as the joint report has them (p NaN where the lens has none)
+        r.p = joint.p;
+        r.kappa = joint.kappa;
+    }
     joint.timings.total = detail::nowMs() - tStart;
     return model;
 }

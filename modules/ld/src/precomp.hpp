@@ -46,6 +46,9 @@ has none: the frame's corners are flat near-black (as a border strip is, see dro
 the dark surround, marched inwards along rays from the centre, ends on a circle about the centre
 (frame_edges.cpp gives the tests). Inside that circle lies the picture; its rim is no scene edge. */
 double imageCircleRadius(InputArray image, double sigma);
+//! Keeps the edge points closer than @p radius to @p center (a circular fisheye's disc).
+void keepDisc(std::vector<Point2f>& points, std::vector<float>& orientations, Point2d center, double radius);
+
 /** How much of a detected image circle's radius the estimate uses: the disc whose edge points
 it keeps and whose radius stands for r_max in p (frame_edges.cpp says why 0.8). */
 const double kImageCircleDisc = 0.8;
