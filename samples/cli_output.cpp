@@ -216,14 +216,23 @@ Mat drawScorePlot(const ld::EstimationReport& report)
     for (size_t i = 0; i < ps.size(); ++i)
         if (std::abs(ps[i] - report.p0) < 1e-9 && std::isfinite(scores[i]))
             circle(plot, Point(cvRound(X(ps[i])), cvRound(Y(scores[i]))), 7, red, 2, LINE_AA);
-    if (report.p >= pLo && report.p <= pHi)
+    // The curve's p is about report.searchRadius: r_max, or a circular fisheye's disc, where the
+    // refined model has a p even when the frame's is not defined.
+    const double R = report.searchRadius > 0 ? report.searchRadius : report.rMax;
+    const double refinedP = 1.0 / (1.0 + report.k1 * R * R) - 1.0;
+    if (refinedP >= pLo && refinedP <= pHi)
     {
-        const int x = cvRound(X(report.p));
+        const int x = cvRound(X(refinedP));
         for (int y = top; y < height - bottom; y += 10)
             line(plot, Point(x, y), Point(x, std::min(y + 5, height - bottom)), green, 2);
     }
-    char title[128];
-    std::snprintf(title, sizeof title, "Hough score per p (Figure 1): p0 = %.2f, refined p = %.4f", report.p0, report.p);
+    char title[160];
+    if (report.imageCircleRadius > 0)
+        std::snprintf(title, sizeof title, "Hough score per p about r = %.0f px (fisheye disc): p0 = %.2f, refined %.4f",
+                      R, report.p0, refinedP);
+    else
+        std::snprintf(title, sizeof title, "Hough score per p (Figure 1): p0 = %.2f, refined p = %.4f", report.p0,
+                      refinedP);
     putText(plot, title, Point(left, 24), FONT_HERSHEY_SIMPLEX, 0.6, black, 1, LINE_AA);
     putText(plot, "p (normalised distortion parameter)", Point(width / 2 - 150, height - 20), FONT_HERSHEY_SIMPLEX, 0.6,
             black, 1, LINE_AA);

@@ -1390,9 +1390,9 @@ void printSummary(const InputResult& r)
         return;
     }
     if (r.joint)
-        std::fprintf(stderr, "%s: joint p = %.4f (p0 = %.2f) from %zu images, k1 = %.6g; this image: %d lines, %d points, "
+        std::fprintf(stderr, "%s: joint %s (p0 = %.2f) from %zu images, k1 = %.6g; this image: %d lines, %d points, "
                      "E = %.4g px^2\n",
-                     r.image.c_str(), r.report.p, r.report.p0, r.joint->images.size(), r.model.k1, r.report.numLines,
+                     r.image.c_str(), lensFigure(r.joint->joint).c_str(), r.report.p0, r.joint->images.size(), r.model.k1, r.report.numLines,
                      r.report.numPoints, r.report.error);
     else if (r.estimated)
         std::fprintf(stderr, "%s: %s (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = "

@@ -57,6 +57,21 @@ ld_cli_test(demo_exhaustive_search ARGS --cwd ${W}/demo_exhaustive --json -
   --expect "all(s['score'] is not None for s in d['hough_scores']) and len(d['hough_scores']) == 31 and d['p0'] == 1.2"
   -- ${CORRECT} --demo -o exhaustive_search.png --json - --exhaustive-search)
 
+# ---- a circular fisheye: no p (null), kappa, the image circle, framed by --fov -------------------
+ld_cli_test(circular_fisheye ARGS --json -
+  --expect "d['model']['p'] is None and d['model']['kappa'] < -1 and d['uncertainty']['p_std'] is None"
+  --expect "d['uncertainty']['kappa_std'] > 0 and d['image_circle']['radius'] > 400"
+  --expect "abs(d['image_circle']['search_radius'] - 0.8 * d['image_circle']['radius']) < 1e-6"
+  --expect "any(w.startswith('circular fisheye: ') for w in d['warnings'])"
+  --exists ${W}/out/fisheye_room_fixed.png --stderr "kappa = -[0-9.]+ [+]- [0-9.]+ [(]no p"
+  -- ${CORRECT} ${IN}/fisheye_room.png -o ${W}/out/fisheye_room_fixed.png --fov 100 --json - --overwrite)
+ld_cli_test(fov_on_an_ordinary_lens ARGS --json -
+  --expect "d['image_circle'] is None and d['model']['p'] > 0"
+  --expect "any(w.startswith('--fov applies only to a lens whose singular circle') for w in d['warnings'])"
+  -- ${CORRECT} ${IN}/cam_0.png -o ${W}/out/cam_0_fov.png --fov 100 --json - --overwrite)
+ld_cli_test(fov_out_of_range ARGS --rc 2 --stderr "--fov must be in [(]0, 180[)] degrees"
+  -- ${CORRECT} ${IN}/cam_0.png -o ${W}/out/cam_0_fov.png --fov 180)
+
 # ---- one image: JSON keys (DESIGN.md's contract), numbers as numbers, the outputs -------------
 set(keys "{'image','width','height','model','p0','error0','error','num_lines','num_points','timings_ms'} <= set(d)")
 ld_cli_test(json_keys ARGS --json -

@@ -4,14 +4,17 @@
 // output of ld. Skipped, saying so, without LD_TEST_DATA.
 #include <gtest/gtest.h>
 
+#include "fisheye_room.hpp"
 #include "realgt_eval.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <sys/stat.h>
+#include <unistd.h>
 
 namespace {
 
@@ -40,7 +43,7 @@ struct SetRun
     int failures = 0;
 };
 
-SetRun runSetUncached(const std::string& folder, int limit)
+SetRun runSetUncached(const std::string& folder, int limit, int model = ld::MODEL_K1)
 {
     SetRun s;
     s.truth = TruthSet::load(folder);
@@ -58,7 +61,9 @@ SetRun runSetUncached(const std::string& folder, int limit)
         ld::EstimationReport r;
         try
         {
-            const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
+            ld::EstimationParams params;
+            params.model = model;
+            const ld::DivisionModel m = ld::estimateDivisionModel(img, params, &r);
             s.errors.push_back(wholeImageError(s.truth, m).rmsPx);
             s.ps.push_back(r.p);
             s.reliable.push_back(r.reliable);
@@ -210,3 +215,65 @@ TEST(RealLenses, TruthFiguresAreTheReadmes)
 }
 
 } // namespace
+
+namespace {
+
+/** A circular fisheye in the realgt format, rendered: 8 photos of a room with a chessboard through
+an equidistant lens of 190 degrees (r = f theta, no division model), its image circle at 0.72 of
+the half diagonal, cut by the frame's top and bottom; its best one-parameter division model has
+its singular circle inside the frame (kappa = -2.08), so no p expresses it. Written once per run. */
+const std::string& fisheyeRoomSet()
+{
+    static const std::string dir = [] {
+        const std::filesystem::path d =
+            std::filesystem::temp_directory_path() / ("ld_fisheye_room_" + std::to_string((long)getpid()));
+        std::filesystem::create_directories(d);
+        ld::writeFisheyeRoomSet(d.string(), ld::FisheyeRoomParams(), 8);
+        std::atexit([] {
+            std::error_code ec;
+            std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                                            ("ld_fisheye_room_" + std::to_string((long)getpid())),
+                                        ec);
+        });
+        return d.string();
+    }();
+    return dir;
+}
+
+} // namespace
+
+TEST(RealLenses, CircularFisheyeAgainstItsProjection)
+{
+    // The target: median within 2 floors inside the valid circle (the coverage of 80
+    // degrees), where the division model of the frame has no p.
+    const SetRun& s = runSet(fisheyeRoomSet());
+    EXPECT_EQ(s.failures, 0);
+    EXPECT_LT(divisionFloor(s.truth).model.k1 * std::pow(ld::maxRadius(s.truth.imageSize,
+                                                                       ld::imageCenter(s.truth.imageSize)), 2),
+              -1.0);
+    for (double p : s.ps)
+        EXPECT_TRUE(std::isnan(p));
+    const double med = median(s.errors);
+    std::printf("fisheye room: median %.2f px, floor %.2f (%.2fx), no correction %.2f\n", med, s.floor, med / s.floor,
+                s.none);
+    EXPECT_LE(med, 2 * s.floor);
+    // Joint over the 8 photos: within 1.25 floors, the target for joint estimation.
+    ld::JointEstimationReport jr;
+    const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
+    const double e = wholeImageError(s.truth, m).rmsPx;
+    std::printf("fisheye room joint: %.2f px (%.2fx floor)\n", e, e / s.floor);
+    EXPECT_LE(e, 1.25 * s.floor);
+    EXPECT_GT(jr.joint.imageCircleRadius, 0.0);
+    EXPECT_LT(jr.joint.kappa, -1.0);
+}
+
+TEST(RealLenses, CircularFisheyeExtendedModelBeatsTheOneParameterFloor)
+{
+    // A fisheye's projection is no one-parameter division model: k2 (with the centre) follows it
+    // further towards the rim than any k1 can, so k1k2-center goes below the k1 floor.
+    const SetRun s = runSetUncached(fisheyeRoomSet(), 0, ld::MODEL_K1K2_CENTER);
+    EXPECT_EQ(s.failures, 0);
+    const double med = median(s.errors);
+    std::printf("fisheye room k1k2-center: median %.2f px, one-parameter floor %.2f\n", med, s.floor);
+    EXPECT_LT(med, s.floor);
+}

@@ -2,6 +2,7 @@
 // camera: same size and lens), few-line crops of them for --joint, and bad inputs.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/ld.hpp>
+#include "fisheye_room.hpp"
 #include "synthetic_scene.hpp"
 
 #include <cstdio>
@@ -63,6 +64,8 @@ int main(int argc, char** argv)
         cv::ld::DivisionModel truth;
         write("small.png", cv::ld::renderDistortedScene(sp, truth));
     }
+    // A circular fisheye (190 degrees, its image circle cut by the frame's top and bottom): no p.
+    write("fisheye_room.png", cv::ld::renderFisheyeRoom(cv::ld::FisheyeRoomParams()).image);
     write("one_pixel.png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(100)));
     write("uniform.png", cv::Mat(240, 320, CV_8UC3, cv::Scalar(90, 120, 150)));
     std::ofstream(dir + "/empty.png").flush();

@@ -1,0 +1,184 @@
+// Circular fisheyes (issue: real lenses, item 2): a lens whose division model has its singular
+// circle inside the frame has no p; ld finds the image circle, estimates in its disc, reports
+// kappa, and frames the correction to a field of view. The lens of these tests is an equidistant
+// fisheye (renderFisheyeRoom), not a division model, so they judge as on a real lens: the
+// chessboard's rows straightened, the image circle where the renderer put it.
+#include <gtest/gtest.h>
+#include "opencv2/ld.hpp"
+#include "precomp.hpp"
+#include "fisheye_room.hpp"
+#include "synthetic_scene.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace {
+
+using namespace cv;
+using namespace cv::ld;
+
+/** RMS distance of the chessboard's rows and columns to their total-least-squares lines, after
+@p model, in the photo's scale: each line's residuals times its length in the photo over its
+corrected length (a correction magnifies the periphery, and with it any residual). */
+double patternStraightness(const FisheyeRoomPhoto& photo, const DivisionModel* model)
+{
+    double sum = 0;
+    int count = 0;
+    for (int pass = 0; pass < 2; ++pass)
+        for (int a = 0; a < (pass ? photo.cols : photo.rows); ++a)
+        {
+            std::vector<Point2f> raw, line;
+            for (int b = 0; b < (pass ? photo.rows : photo.cols); ++b)
+            {
+                const Point2d q = photo.corners[pass ? b * photo.cols + a : a * photo.cols + b];
+                raw.push_back(Point2f(q));
+                line.push_back(Point2f(model ? model->undistortPoint(q) : q));
+            }
+            const double scale = norm(raw.back() - raw.front()) / norm(line.back() - line.front());
+            Vec4f fit;
+            fitLine(line, fit, DIST_L2, 0, 0.01, 0.01);
+            for (const Point2f& q : line)
+            {
+                const double d = scale * ((q.x - fit[2]) * fit[1] - (q.y - fit[3]) * fit[0]);
+                sum += d * d;
+                ++count;
+            }
+        }
+    return std::sqrt(sum / count);
+}
+
+TEST(CircularFisheye, TheImageCircleIsFound)
+{
+    for (double fraction : { 0.72, 0.55 }) // cut by the frame's top and bottom; wholly inside
+    {
+        FisheyeRoomParams fp;
+        fp.circleFraction = fraction;
+        fp.seed = 3;
+        const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
+        const double truth = fraction * maxRadius(fp.size, imageCenter(fp.size));
+        const double found = ld::detail::imageCircleRadius(photo.image, 2.0);
+        EXPECT_NEAR(found, truth, 0.015 * truth) << "circle of " << fraction << " r_max";
+    }
+}
+
+TEST(CircularFisheye, OrdinaryFramesHaveNoImageCircle)
+{
+    SyntheticSceneParams sp;
+    sp.noiseSigma = 1.0;
+    DivisionModel truth;
+    const Mat facade = renderDistortedScene(sp, truth);
+    EXPECT_EQ(ld::detail::imageCircleRadius(facade, 2.0), 0.0);
+    // Letterbox bars: dark corners, but their inner rim is no circle about the centre.
+    Mat letterbox = facade.clone();
+    letterbox.rowRange(0, 70).setTo(0);
+    letterbox.rowRange(letterbox.rows - 70, letterbox.rows).setTo(0);
+    EXPECT_EQ(ld::detail::imageCircleRadius(letterbox, 2.0), 0.0);
+    EXPECT_EQ(ld::detail::imageCircleRadius(Mat::zeros(480, 640, CV_8U), 2.0), 0.0);
+    // A dark night sky in the top corners only.
+    Mat night = facade.clone();
+    night.rowRange(0, 200).setTo(3);
+    EXPECT_EQ(ld::detail::imageCircleRadius(night, 2.0), 0.0);
+}
+
+TEST(CircularFisheye, EstimateInTheDiscReportsKappaAndNoP)
+{
+    FisheyeRoomParams fp;
+    const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
+    EstimationReport r;
+    const DivisionModel m = estimateDivisionModel(photo.image, EstimationParams(), &r);
+    const double rMax = maxRadius(fp.size, imageCenter(fp.size));
+    EXPECT_NEAR(r.imageCircleRadius, 0.72 * rMax, 0.015 * 0.72 * rMax);
+    EXPECT_DOUBLE_EQ(r.searchRadius, ld::detail::kImageCircleDisc * r.imageCircleRadius);
+    EXPECT_DOUBLE_EQ(r.rMax, rMax);
+    // The equidistant lens of 95 degrees puts its horizon (90 degrees) at 90/95 of the image circle:
+    // the model's singular circle lies inside the frame, so kappa < -1 and p is not defined.
+    EXPECT_LT(r.kappa, -1.0);
+    EXPECT_NEAR(r.kappa, m.k1 * rMax * rMax, 1e-12);
+    EXPECT_TRUE(std::isnan(r.p));
+    EXPECT_TRUE(std::isnan(m.pForImage(fp.size)));
+    EXPECT_GT(r.kappaStd, 0.0);
+    EXPECT_NEAR(singularRadius(m), 90.0 / 95.0 * r.imageCircleRadius, 0.05 * r.imageCircleRadius);
+    bool noted = false;
+    for (const String& w : r.warnings)
+        noted |= w.rfind("circular fisheye: ", 0) == 0;
+    EXPECT_TRUE(noted);
+    // Every line lies in the disc, and the chessboard comes out straight.
+    for (const DetectedLine& l : r.lines)
+        for (const Point2f& q : l.points)
+            ASSERT_LT(norm(Point2d(q) - imageCenter(fp.size)), r.searchRadius);
+    const double raw = patternStraightness(photo, nullptr), corrected = patternStraightness(photo, &m);
+    EXPECT_LT(corrected, 0.15 * raw) << "pattern: " << raw << " px raw, " << corrected << " px corrected";
+}
+
+TEST(CircularFisheye, SingularRadiusAndP)
+{
+    EXPECT_DOUBLE_EQ(singularRadius(DivisionModel(-1e-6, Point2d(0, 0))), 1000.0);
+    EXPECT_TRUE(std::isinf(singularRadius(DivisionModel(1e-6, Point2d(0, 0)))));
+    EXPECT_TRUE(std::isinf(singularRadius(DivisionModel())));
+    // 1 + k1 s + k2 s^2 = 0 with k1 = -3e-6, k2 = 2e-12: s = 5e5 (the first root), r = 707.1
+    EXPECT_NEAR(singularRadius(DivisionModel(-3e-6, Point2d(0, 0), 2e-12)), std::sqrt(5e5), 1e-6);
+    // p is defined while the singular circle lies beyond r_max
+    const DivisionModel m(-2.0 / (500.0 * 500.0), Point2d(0, 0)); // kappa = -2 at r_max = 500
+    EXPECT_TRUE(std::isnan(m.toP(500)));
+    EXPECT_NEAR(m.toP(250), -(-0.5) / (1 - 0.5), 1e-12); // kappa = -0.5 at 250: p = 1
+}
+
+TEST(CircularFisheye, FramedToAFieldOfView)
+{
+    const Size size(1000, 750);
+    const double rMax = maxRadius(size, imageCenter(size));
+    const DivisionModel m(-2.0 / (rMax * rMax), imageCenter(size));
+    const double horizon = singularRadius(m), f = 2 * horizon / CV_PI;
+    for (double fov : { 90.0, 120.0, 150.0 })
+    {
+        const Matx33d H = getUndistortedFramingFov(m, size, fov);
+        // The corrected radius f tan(fov / 2) lands on the output's half diagonal.
+        const double shown = f * std::tan(fov / 2 * CV_PI / 180);
+        const Vec3d corner = H * Vec3d(m.center.x + shown * 0.8, m.center.y + shown * 0.6, 1);
+        EXPECT_NEAR(norm(Point2d(corner[0], corner[1]) - imageCenter(size)), rMax, 1e-6) << fov;
+    }
+    // The default framing of such a model is the default field of view, whatever alpha.
+    const Matx33d byDefault = getUndistortedFramingFov(m, size, kDefaultFovDeg);
+    for (double alpha : { -1.0, 0.0, 1.0 })
+        EXPECT_LT(norm(getUndistortedFraming(m, size, alpha) - byDefault), 1e-12);
+    // The maps: every output pixel's source corrects back to that pixel, and sources stay inside
+    // the singular circle.
+    Mat mapX, mapY;
+    initUndistortDivisionMapWithFraming(m, size, byDefault, Size(), CV_32FC1, mapX, mapY);
+    for (int y = 0; y < size.height; y += 37)
+        for (int x = 0; x < size.width; x += 41)
+        {
+            const Point2d src(mapX.at<float>(y, x), mapY.at<float>(y, x));
+            ASSERT_LT(norm(src - m.center), horizon);
+            const Vec3d back = byDefault * Vec3d(m.undistortPoint(src).x, m.undistortPoint(src).y, 1);
+            EXPECT_NEAR(back[0], x, 0.05);
+            EXPECT_NEAR(back[1], y, 0.05);
+        }
+}
+
+TEST(CircularFisheye, FieldOfViewErrorsSayWhatIsWrong)
+{
+    const Size size(1000, 750);
+    const DivisionModel circular(-3e-6, imageCenter(size));
+    try
+    {
+        getUndistortedFramingFov(circular, size, 180.0);
+        ADD_FAILURE() << "a field of view of 180 degrees was accepted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsOutOfRange);
+        EXPECT_EQ(e.err, "the field of view must be in (0, 180) degrees, got 180");
+    }
+    try
+    {
+        getUndistortedFramingFov(DivisionModel(1e-7, imageCenter(size)), size, 120.0);
+        ADD_FAILURE() << "a model without a singular circle was framed by field of view";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsBadArg);
+        EXPECT_NE(e.err.find("has no singular circle"), std::string::npos) << e.err;
+    }
+}
+
+} // namespace
