@@ -150,18 +150,19 @@ double imageCircleRadius(InputArray imageIn, double sigma)
     const Mat image = imageIn.getMat();
     if (image.empty() || image.rows < 16 || image.cols < 16 || image.channels() == 2 || image.channels() > 4)
         return 0;
-    Mat grey;
-    if (image.channels() == 1)
-        image.convertTo(grey, CV_32F);
-    else
-    {
-        Mat f;
-        image.convertTo(f, CV_32F);
-        cvtColor(f, grey, image.channels() == 4 ? COLOR_BGRA2GRAY : COLOR_BGR2GRAY);
-    }
+    auto toGrey = [&](const Mat& m) {
+        Mat f, g;
+        m.convertTo(f, CV_32F);
+        if (m.channels() == 1)
+            return f;
+        cvtColor(f, g, m.channels() == 4 ? COLOR_BGRA2GRAY : COLOR_BGR2GRAY);
+        return g;
+    };
     double lo = 0, range = image.depth() == CV_8U ? 255.0 : image.depth() == CV_16U ? 65535.0 : 0.0;
+    Mat grey;
     if (range == 0.0)
-    {
+    {   // float: the range of the values themselves
+        grey = toGrey(image);
         double hi = 0;
         minMaxLoc(grey, &lo, &hi);
         range = hi - lo;
@@ -175,9 +176,11 @@ double imageCircleRadius(InputArray imageIn, double sigma)
     for (int k = 0; k < 4; ++k)
     {
         const Rect r((k & 1) ? image.cols - patch : 0, (k & 2) ? image.rows - patch : 0, patch, patch);
-        if (mean(grey(r))[0] > dark)
+        if (mean(toGrey(image(r)))[0] > dark)
             return 0;
     }
+    if (grey.empty())
+        grey = toGrey(image);
     Mat smooth;
     GaussianBlur(grey, smooth, Size(), std::max(0.5, sigma));
     const Point2d c = imageCenter(image.size());
