@@ -43,6 +43,7 @@ struct Options
     std::string input, output, json, saveModel, applyModel, fourcc;
     int samples = 8;
     double alpha = -1.0;
+    double fov = ld::kDefaultFovDeg; //!< framing of a circular fisheye (singular circle in the frame)
     bool demo = false, quiet = false;
 };
 
@@ -58,6 +59,8 @@ void printHelp()
         "  --samples N           frames the model is estimated from, evenly spaced (8)\n"
         "  --alpha A             framing: -1 the model's own coordinates (default), 0 only valid pixels,\n"
         "                        1 every input pixel (see ld_correct --help)\n"
+        "  --fov DEG             a circular fisheye (no p: its singular circle inside the frame) is framed\n"
+        "                        to this field of view across the diagonal, in (0, 180) degrees (120)\n"
         "  --apply-model FILE    correct with a saved model (ld_correct --save-model), no estimation\n"
         "  --save-model FILE     write the estimated model (cv::FileStorage: .yml, .json, .xml)\n"
         "  --fourcc CODE         codec of the output, 4 characters (MJPG for .avi, mp4v otherwise)\n"
@@ -107,6 +110,12 @@ Options parseCommandLine(int argc, char** argv)
             if (v != std::floor(v) || v < 1 || v > 1000)
                 usageError("--samples must be an integer from 1 to 1000");
             o.samples = (int)v;
+        }
+        else if (name == "fov")
+        {
+            o.fov = cli::parseNumber(name, args.nonEmptyValue(), cli::Number::Finite);
+            if (!(o.fov > 0.0 && o.fov < 180.0))
+                usageError("--fov must be in (0, 180) degrees");
         }
         else if (name == "alpha")
         {
@@ -411,7 +420,12 @@ int main(int argc, char** argv)
     Mat map1, map2;
     try
     {
-        ld::initUndistortDivisionMap(model, size, CV_16SC2, map1, map2, o.alpha);
+        // A circular fisheye has no border to frame by: its field of view frames it.
+        const bool circular = ld::singularRadius(model) <= ld::maxRadius(size, model.center);
+        ld::initUndistortDivisionMapWithFraming(model, size,
+                                                circular ? ld::getUndistortedFramingFov(model, size, o.fov)
+                                                         : ld::getUndistortedFraming(model, size, o.alpha),
+                                                Size(), CV_16SC2, map1, map2);
     }
     catch (const cv::Exception& e)
     {
@@ -454,9 +468,14 @@ int main(int argc, char** argv)
     if (!o.quiet)
     {
         if (o.applyModel.empty())
-            std::fprintf(stderr, "%s: p = %.4f +- %.4f (p0 = %.2f) from %zu frames, %d lines, %s; %d frames corrected "
+            std::fprintf(stderr, "%s: %s (p0 = %.2f) from %zu frames, %d lines, %s; %d frames corrected "
                                  "into %s (%.1f ms per frame)\n",
-                         o.input.c_str(), p, report.joint.pStd, report.joint.p0, report.images.size(),
+                         o.input.c_str(),
+                         (std::isfinite(p) ? format("p = %.4f +- %.4f", p, report.joint.pStd)
+                                           : format("kappa = %.4f +- %.4f (no p: a circular fisheye)",
+                                                    report.joint.kappa, report.joint.kappaStd))
+                             .c_str(),
+                         report.joint.p0, report.images.size(),
                          report.joint.numLines, report.joint.reliable ? "reliable" : "UNRELIABLE (see the warnings)",
                          written, o.output.c_str(), correctMs / std::max(1, written));
         else
