@@ -1571,6 +1571,11 @@ int main(int argc, char** argv)
                 if (exportTools)
                     exportToolFiles(o, first->model, first->size, first->exif, first->image);
             }
+            catch (const cv::Exception& e)
+            {   // the library's message, without OpenCV's source location
+                std::fprintf(stderr, "ld_correct: cannot export the model: %s\n", e.err.c_str());
+                exitCode = std::max(exitCode, (int)EXIT_INPUT);
+            }
             catch (const std::exception& e)
             {
                 std::fprintf(stderr, "ld_correct: %s\n", e.what());

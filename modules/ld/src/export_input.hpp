@@ -22,6 +22,13 @@ inline void checkExportInput(const DivisionModel& model, Size imageSize, const c
         !std::isfinite(model.center.y))
         CV_Error(Error::StsOutOfRange, "the division model must have finite k1, k2 and centre");
     const double rMax = maxRadius(imageSize, model.center);
+    if (singularRadius(model) <= rMax)
+        CV_Error_(Error::StsOutOfRange,
+                  ("the division model's singular circle lies inside the image (a circular fisheye: kappa = k1 "
+                   "r_max^2 = %g <= -1), so it corrects only the picture inside that circle, and this export, fitted "
+                   "over the whole image, has no equivalent %s; correct with ld itself (undistortDivision, "
+                   "ld_correct -o, --fov)",
+                   model.k1 * rMax * rMax, target));
     if (!model.isOneToOne(rMax))
         CV_Error_(Error::StsOutOfRange, ("the division model is not one-to-one on the image (p = %g; Equation 8 "
                                          "needs p > -0.5), so no %s can represent it",

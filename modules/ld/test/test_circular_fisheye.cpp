@@ -182,3 +182,26 @@ TEST(CircularFisheye, FieldOfViewErrorsSayWhatIsWrong)
 }
 
 } // namespace
+
+namespace {
+
+TEST(CircularFisheye, ExportsSayWhyTheyCannotRepresentIt)
+{
+    const Size size(1000, 750);
+    const double rMax = maxRadius(size, imageCenter(size));
+    const DivisionModel m(-2.0 / (rMax * rMax), imageCenter(size));
+    try
+    {
+        exportFisheyeModel(m, size);
+        ADD_FAILURE() << "a circular fisheye's model was exported";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsOutOfRange);
+        EXPECT_NE(e.err.find("singular circle lies inside the image (a circular fisheye: kappa = k1 r_max^2 = -2 <= -1)"),
+                  std::string::npos)
+            << e.err;
+    }
+}
+
+} // namespace
