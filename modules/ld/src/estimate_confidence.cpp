@@ -132,6 +132,9 @@ String imageCircleNote(const EstimationReport& report, const DivisionModel& mode
                        "centre, inside the frame, so the lens has no p and the correction is defined inside that "
                        "circle: the corrected image shows a field of view (ld_correct --fov, default %.0f degrees)",
                        horizon, kDefaultFovDeg);
+    if (model.k2 == 0.0)
+        note += "; a one-parameter model cannot follow a fisheye's projection out to its rim, and --model "
+                "k1k2-center (or --joint over several photos) fits it closer (doc/accuracy.md)";
     return note;
 }
 
