@@ -129,11 +129,15 @@ const int kCircleRays = 720;
 (a "full-height" fisheye) still gives about half of them, the dark corners of vignetting or of a
 night sky much fewer. */
 const double kMinCircleRays = 0.25;
-/** The surround's inner rim is one circle about the image centre: the median absolute deviation of
-the rim radii is at most this fraction of their median. A circle a few pixels off the centre or
-slightly elliptic stays within it; the inner rims of letterbox bars (1 / sin of the ray's angle)
-or of dark content do not. */
+/** The surround's inner rim is one circle: the median distance of the rim points from the circle
+fitted through them is at most this fraction of its radius. A slightly elliptic circle stays within
+it; the inner rims of letterbox bars (1 / sin of the ray's angle) or of dark content do not. */
 const double kCircleTolerance = 0.02;
+/** The surround of the image circle: its corners' grey level at most this fraction of the range
+(black, or dark grey under flare and a sensor's offset; a lit corner is brighter) ... */
+const double kSurroundFraction = 0.1;
+//! ... and flat: their standard deviation at most this fraction (noise, not texture).
+const double kSurroundNoise = 0.03;
 
 } // namespace
 
@@ -169,23 +173,29 @@ double imageCircleRadius(InputArray imageIn, double sigma)
         if (!(range > 0))
             return 0;
     }
-    const double dark = lo + kExtremeFraction * range;
-    // The four corners first (a patch of each): a frame with a lit corner has no image circle, and
-    // the test costs nothing on the photos that do not.
+    // The four corners first (a patch of each): a frame with a lit or textured corner has no image
+    // circle, and the test costs nothing on the photos that do not. The surround is near black but
+    // not always black (flare, a sensor's offset, JPEG): dark within kSurroundFraction of the range
+    // and flat within kSurroundNoise; the rim is where the picture rises above its level.
     const int patch = std::max(4, std::min(image.cols, image.rows) / 50);
+    double level = -std::numeric_limits<double>::infinity();
     for (int k = 0; k < 4; ++k)
     {
         const Rect r((k & 1) ? image.cols - patch : 0, (k & 2) ? image.rows - patch : 0, patch, patch);
-        if (mean(toGrey(image(r)))[0] > dark)
+        Scalar m, sd;
+        meanStdDev(toGrey(image(r)), m, sd);
+        if (m[0] > lo + kSurroundFraction * range || sd[0] > kSurroundNoise * range)
             return 0;
+        level = std::max(level, m[0]);
     }
+    const double dark = level + kExtremeFraction * range;
     if (grey.empty())
         grey = toGrey(image);
     Mat smooth;
     GaussianBlur(grey, smooth, Size(), std::max(0.5, sigma));
     const Point2d c = imageCenter(image.size());
     const double band = 3.0 * sigma + 1.0; // the surround is wider than a frame strip's edge reach
-    std::vector<double> rims;
+    std::vector<Point2d> rim;
     for (int k = 0; k < kCircleRays; ++k)
     {
         const double a = 2 * CV_PI * k / kCircleRays, dx = std::cos(a), dy = std::sin(a);
@@ -205,20 +215,38 @@ double imageCircleRadius(InputArray imageIn, double sigma)
         while (t > 0 && at(t) <= dark)
             t -= 1.0;
         if (t > 0 && exit - t >= band)
-            rims.push_back(t);
+            rim.push_back(c + t * Point2d(dx, dy));
     }
-    if ((double)rims.size() < kMinCircleRays * kCircleRays)
+    if ((double)rim.size() < kMinCircleRays * kCircleRays)
         return 0;
-    std::vector<double> sorted = rims;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double radius = sorted[sorted.size() / 2];
-    for (double& r : sorted)
-        r = std::abs(r - radius);
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double mad = sorted[sorted.size() / 2];
-    if (mad > kCircleTolerance * radius || radius < 0.1 * std::min(image.cols, image.rows))
+    /* The circle through the rim points (least squares on x^2 + y^2 + D x + E y + F = 0, which is
+    linear in D, E, F): a lens's image circle is rarely centred on the pixel grid to the pixel. */
+    Mat A((int)rim.size(), 3, CV_64F), b((int)rim.size(), 1, CV_64F), sol;
+    for (int i = 0; i < (int)rim.size(); ++i)
+    {
+        const Point2d q = rim[i] - c; // about the image centre, for conditioning
+        A.at<double>(i, 0) = q.x;
+        A.at<double>(i, 1) = q.y;
+        A.at<double>(i, 2) = 1.0;
+        b.at<double>(i, 0) = -(q.x * q.x + q.y * q.y);
+    }
+    if (!solve(A, b, sol, DECOMP_SVD))
         return 0;
-    return radius;
+    const Point2d offset(-sol.at<double>(0) / 2, -sol.at<double>(1) / 2);
+    const double r2 = offset.dot(offset) - sol.at<double>(2);
+    if (!(r2 > 0))
+        return 0;
+    const double radius = std::sqrt(r2);
+    std::vector<double> residual;
+    for (const Point2d& q : rim)
+        residual.push_back(std::abs(norm(q - c - offset) - radius));
+    std::nth_element(residual.begin(), residual.begin() + residual.size() / 2, residual.end());
+    const double mad = residual[residual.size() / 2];
+    // The estimate's disc is about the image centre: the largest one inside the circle.
+    const double inside = radius - norm(offset);
+    if (mad > kCircleTolerance * radius || inside < 0.1 * std::min(image.cols, image.rows))
+        return 0;
+    return inside;
 }
 
 void keepDisc(std::vector<Point2f>& points, std::vector<float>& orientations, Point2d center, double radius)

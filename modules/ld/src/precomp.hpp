@@ -41,10 +41,10 @@ Returns how many were dropped. */
 int dropFrameEdges(InputArray image, std::vector<Point2f>& points, std::vector<float>& orientations, double sigma,
                    double maxAngleDeg);
 
-/** The radius of a circular fisheye's image circle about the image centre, or 0 when the frame
-has none: the frame's corners are flat near-black (as a border strip is, see dropFrameEdges), and
-the dark surround, marched inwards along rays from the centre, ends on a circle about the centre
-(frame_edges.cpp gives the tests). Inside that circle lies the picture; its rim is no scene edge. */
+/** The radius of the largest disc about the image centre inside a circular fisheye's image circle,
+or 0 when the frame has none: the frame's corners are flat and dark, and the dark surround, marched
+inwards along rays from the centre, ends on a circle (frame_edges.cpp gives the tests). Inside that
+circle lies the picture; its rim is no scene edge. */
 double imageCircleRadius(InputArray image, double sigma);
 //! Keeps the edge points closer than @p radius to @p center (a circular fisheye's disc).
 void keepDisc(std::vector<Point2f>& points, std::vector<float>& orientations, Point2d center, double radius);

@@ -60,6 +60,21 @@ TEST(CircularFisheye, TheImageCircleIsFound)
     }
 }
 
+TEST(CircularFisheye, AnOffCentreCircleOnAGreySurroundIsFound)
+{
+    // The lens's axis 18 px off the image centre, the surround at grey 22 (flare, a sensor's
+    // offset): the largest disc about the image centre inside the circle is found.
+    FisheyeRoomParams fp;
+    fp.circleFraction = 0.6;
+    fp.principalOffset = Point2d(15, -10);
+    fp.surround = 22;
+    fp.seed = 5;
+    const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
+    const double circle = 0.6 * maxRadius(fp.size, imageCenter(fp.size));
+    const double inside = circle - norm(fp.principalOffset);
+    EXPECT_NEAR(ld::detail::imageCircleRadius(photo.image, 2.0), inside, 0.015 * circle);
+}
+
 TEST(CircularFisheye, OrdinaryFramesHaveNoImageCircle)
 {
     SyntheticSceneParams sp;

@@ -153,8 +153,9 @@ FisheyeRoomPhoto renderFisheyeRoom(const FisheyeRoomParams& params)
     FisheyeRoomPhoto out;
     out.cols = kBoardCols;
     out.rows = kBoardRows;
-    out.principal = Point2d((params.size.width - 1) / 2.0, (params.size.height - 1) / 2.0);
-    const double rMax = std::hypot(out.principal.x, out.principal.y);
+    const Point2d centre((params.size.width - 1) / 2.0, (params.size.height - 1) / 2.0);
+    out.principal = centre + params.principalOffset;
+    const double rMax = std::hypot(centre.x, centre.y);
     const double maxTheta = params.halfFovDeg * CV_PI / 180.0;
     out.focal = params.circleFraction * rMax / maxTheta;
     const double coverTheta = std::min(kCoverageDeg, params.halfFovDeg - 5.0) * CV_PI / 180.0;
@@ -228,7 +229,7 @@ FisheyeRoomPhoto renderFisheyeRoom(const FisheyeRoomParams& params)
                         const double r = std::hypot(ux, uy), theta = r / out.focal;
                         if (theta > maxTheta)
                         {
-                            sum += Vec3d(6, 6, 6);
+                            sum += Vec3d::all(params.surround);
                             continue;
                         }
                         const double s = r > 0 ? std::sin(theta) / r : 0.0;
@@ -275,7 +276,11 @@ void writeFisheyeRoomSet(const std::string& folder, FisheyeRoomParams params, in
             throw std::runtime_error(folder + "/" + name + ": cannot be written");
     }
     const FisheyeRoomPhoto& p0 = photos.front();
-    const double rMax = std::hypot(p0.principal.x, p0.principal.y);
+    // The coverage is a fraction of the distance from the principal point to the farthest corner.
+    double rMax = 0;
+    for (int k = 0; k < 4; ++k)
+        rMax = std::max(rMax, std::hypot((k & 1) ? params.size.width - 1 - p0.principal.x : p0.principal.x,
+                                         (k & 2) ? params.size.height - 1 - p0.principal.y : p0.principal.y));
     const double coverTheta = std::min(kCoverageDeg, params.halfFovDeg - 5.0) * CV_PI / 180.0;
     json << "{\n \"set\": \"fisheye_room\",\n \"lens\": \"synthetic equidistant fisheye, half field "
          << params.halfFovDeg << " deg, image circle " << params.circleFraction << " r_max\",\n"

@@ -25,6 +25,11 @@ struct FisheyeRoomParams
     //! min(w, h) / 2 / r_max the whole circle is in the frame (a circular fisheye); above it the
     //! circle is cut by the frame's top and bottom (a "full-height" fisheye).
     double circleFraction = 0.72;
+    //! The lens's axis (principal point) relative to the image centre, px: a lens is rarely
+    //! centred on the sensor to the pixel.
+    Point2d principalOffset = Point2d(0, 0);
+    //! Grey level of the surround beyond the image circle (black with a sensor's offset).
+    double surround = 6.0;
     int seed = 0;
     double noiseSigma = 2.0;
     int jpegQuality = 92; //!< 0: no JPEG round trip
@@ -37,12 +42,13 @@ struct FisheyeRoomPhoto
     std::vector<Point2d> corners;    //!< inner corners, row by row
     int cols = 0, rows = 0;          //!< inner corners per row, rows
     double focal = 0;                //!< f of r = f theta, pixels
-    Point2d principal;               //!< the image centre ((w-1)/2, (h-1)/2)
+    Point2d principal;               //!< the image centre ((w-1)/2, (h-1)/2) plus principalOffset
 };
 
 /** @brief A box room (tiled walls, doors and windows, lit differently on each face) with a
 chessboard in it, seen from a camera pose drawn from @p params.seed, through an equidistant
-fisheye centred on the image centre. Pixels beyond the image circle are black. Each pixel is
+fisheye whose axis is params.principalOffset from the image centre. Pixels beyond the image circle
+are params.surround. Each pixel is
 the average of 4x4 rays; then Gaussian noise and optionally JPEG. Deterministic for a seed. */
 FisheyeRoomPhoto renderFisheyeRoom(const FisheyeRoomParams& params);
 
