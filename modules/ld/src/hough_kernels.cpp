@@ -111,6 +111,75 @@ struct RowKernels::RowBandLanes
 };
 #endif
 
+/* The votes of Algorithm 1 for a point whose nearest cell is d0 and whose position within it is
+frac: the cells d0 - 2 ... d0 + 2, each with weight 1 / (1 + distance from the point to the cell's
+line). The one vote path of the plane: the full vote (voteRange) and the bounded one (voteHot)
+both vote through it, so that a cell the bounded vote keeps receives the full vote's additions bit
+for bit. Scalar and four points at a time with the same float operations in the same order (no
+fused multiply-add), the points in order, so the plane is the same whichever path runs.
+
+The five additions of a point stay scalar: merged into a 4-wide load/add/store at an arbitrary
+cell they overlap the previous point's store without matching it, which stalls store-to-load
+forwarding (what the other layouts cost: doc/performance.md, "The Hough core's measurements"). */
+#if defined(__GNUC__) && !defined(__clang__)
+#define LD_NO_SLP_VECTORIZE __attribute__((optimize("no-tree-slp-vectorize")))
+#else
+#define LD_NO_SLP_VECTORIZE
+#endif
+struct PointVotes
+{
+    explicit PointVotes(float distanceStep)
+        : step(distanceStep)
+#if CV_SIMD128
+          , vstep(v_setall_f32(distanceStep)), vone(v_setall_f32(1.f)), vtwo(v_setall_f32(2.f))
+#endif
+    {
+    }
+    LD_NO_SLP_VECTORIZE void point(float* plane, int d0, float frac) const
+    {
+        float* cell = plane + d0;
+        cell[-2] += 1.f / (1.f + (2.f + frac) * step);
+        cell[-1] += 1.f / (1.f + (1.f + frac) * step);
+        cell[0] += 1.f / (1.f + frac * step);
+        cell[1] += 1.f / (1.f + (1.f - frac) * step);
+        cell[2] += 1.f / (1.f + (2.f - frac) * step);
+    }
+#if CV_SIMD128
+    //! The points of lanes j with bit j of @p bits set (not 0), in lane order: nearest cells d0[j].
+    LD_NO_SLP_VECTORIZE void lanes(float* plane, const int* d0, const v_float32x4& frac, int bits) const
+    {
+        alignas(16) float w[5][4];
+        v_store_aligned(w[0], vone / (vone + (vtwo + frac) * vstep));
+        v_store_aligned(w[1], vone / (vone + (vone + frac) * vstep));
+        v_store_aligned(w[2], vone / (vone + frac * vstep));
+        v_store_aligned(w[3], vone / (vone + (vone - frac) * vstep));
+        v_store_aligned(w[4], vone / (vone + (vtwo - frac) * vstep));
+        auto add = [&](int j) {
+            float* cell = plane + d0[j];
+            cell[-2] += w[0][j];
+            cell[-1] += w[1][j];
+            cell[0] += w[2][j];
+            cell[1] += w[3][j];
+            cell[2] += w[4][j];
+        };
+        if (bits == 15)
+        {   // the common case, without the bit scan
+            add(0);
+            add(1);
+            add(2);
+            add(3);
+            return;
+        }
+        for (; bits; bits &= bits - 1)
+            add(trailingZeros32((unsigned)bits));
+    }
+#endif
+    float step;
+#if CV_SIMD128
+    v_float32x4 vstep, vone, vtwo;
+#endif
+};
+
 RowKernels::RowBand RowKernels::rowBand(int row) const
 {
     RowBand b;
@@ -125,67 +194,31 @@ RowKernels::RowBand RowKernels::rowBand(int row) const
     return b;
 }
 
-/* The votes of the sorted points [begin, end) for the row of angle beta. Vector and scalar paths
-do the same float operations in the same order as Algorithm 1 (no fused multiply-add), and the
-votes land in the plane in point order, so the plane is the same bit for bit whichever path runs.
-
-The five additions of a point stay scalar: merged into a 4-wide load/add/store at an arbitrary
-cell they overlap the previous point's store without matching it, which stalls store-to-load
-forwarding (what the other layouts cost: doc/performance.md, "The Hough core's measurements"). */
-#if defined(__GNUC__) && !defined(__clang__)
-__attribute__((optimize("no-tree-slp-vectorize")))
-#endif
+/* The votes of the sorted points [begin, end) for the row of angle beta (PointVotes). */
+LD_NO_SLP_VECTORIZE
 void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
                            const RowBand& band, float* plane, int& loOut, int& hiOut) const
 {
     int lo = loOut, hi = hiOut;
-    const float step = (float)g_.distanceStep;
+    const PointVotes votes((float)g_.distanceStep);
     int k = begin;
 #if CV_SIMD128
     const RowBandLanes lanes(band);
-    const v_float32x4 vstep = v_setall_f32(step), one = v_setall_f32(1.f), two = v_setall_f32(2.f);
     alignas(16) int d0s[4];
-    alignas(16) float w[5][4];
     v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
     for (; k < end; k += 4)
     {
         const v_float32x4 inside = lanes.inside(sa, k, end);
-        int bits = v_signmask(inside);
+        const int bits = v_signmask(inside);
         if (!bits)
             continue;
         const v_float32x4 cellPos = lanes.cellPos(sx, sy, k);
         const v_int32x4 d0 = v_floor(cellPos);
-        const v_float32x4 frac = cellPos - v_cvt_f32(d0);
         const v_int32x4 in = v_reinterpret_as_s32(inside);
         vlo = v_min(vlo, v_select(in, d0, vlo));
         vhi = v_max(vhi, v_select(in, d0, vhi));
         v_store_aligned(d0s, d0);
-        v_store_aligned(w[0], one / (one + (two + frac) * vstep));
-        v_store_aligned(w[1], one / (one + (one + frac) * vstep));
-        v_store_aligned(w[2], one / (one + frac * vstep));
-        v_store_aligned(w[3], one / (one + (one - frac) * vstep));
-        v_store_aligned(w[4], one / (one + (two - frac) * vstep));
-        auto add = [&](int j) {
-            float* cell = plane + d0s[j];
-            cell[-2] += w[0][j];
-            cell[-1] += w[1][j];
-            cell[0] += w[2][j];
-            cell[1] += w[3][j];
-            cell[2] += w[4][j];
-        };
-        if (bits == 15)
-        {   // the common case, without the bit scan
-            add(0);
-            add(1);
-            add(2);
-            add(3);
-            continue;
-        }
-        do
-        {
-            add(trailingZeros32((unsigned)bits));
-            bits &= bits - 1;
-        } while (bits);
+        votes.lanes(plane, d0s, cellPos - v_cvt_f32(d0), bits);
     }
     lo = v_reduce_min(vlo) - 2;
     hi = v_reduce_max(vhi) + 2;
@@ -196,15 +229,7 @@ void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, in
             continue;
         const float cellPos = band.cellPos(sx[k], sy[k]);
         const int d0 = (int)std::floor(cellPos);
-        const float frac = cellPos - d0;
-        // Algorithm 1 votes for the cells floor(d) - 2 ... floor(d) + 2 with weight
-        // 1 / (1 + distance from the point to the cell's line).
-        float* cell = plane + d0;
-        cell[-2] += 1.f / (1.f + (2.f + frac) * step);
-        cell[-1] += 1.f / (1.f + (1.f + frac) * step);
-        cell[0] += 1.f / (1.f + frac * step);
-        cell[1] += 1.f / (1.f + (1.f - frac) * step);
-        cell[2] += 1.f / (1.f + (2.f - frac) * step);
+        votes.point(plane, d0, cellPos - d0);
         lo = std::min(lo, d0 - 2);
         hi = std::max(hi, d0 + 2);
     }
@@ -366,66 +391,29 @@ void RowKernels::markHot(Worker& w, Count* counts, int lo, int hi, int pairs) co
     counts[deadCell()] = 0;
 }
 
-/* Stage C: the exact votes of the points whose nearest cell is hot, in point order, with the
-operations of voteRange: every cell that may reach the threshold receives exactly the additions,
+/* Stage C: the exact votes of the points whose nearest cell is hot, in point order, through
+PointVotes as voteRange: every cell that may reach the threshold receives exactly the additions,
 in the same order, that the full vote gives it. The other cells receive part of theirs, so they
 stay below their bound, hence below the threshold. */
-#if defined(__GNUC__) && !defined(__clang__)
-__attribute__((optimize("no-tree-slp-vectorize")))
-#endif
+LD_NO_SLP_VECTORIZE
 void RowKernels::voteHot(Worker& w, int pairs, float* plane) const
 {
     const int* pd = w.pairCell.data();
     const float* pf = w.pairFrac.data();
     const uchar* hot = w.hot.data();
-    const float step = (float)g_.distanceStep;
+    const PointVotes votes((float)g_.distanceStep);
     int q = 0;
 #if CV_SIMD128
-    const v_float32x4 vstep = v_setall_f32(step), one = v_setall_f32(1.f), two = v_setall_f32(2.f);
-    alignas(16) float wt[5][4];
     for (; q + 4 <= pairs; q += 4)
     {
         const int bits = hot[pd[q]] | (hot[pd[q + 1]] << 1) | (hot[pd[q + 2]] << 2) | (hot[pd[q + 3]] << 3);
-        if (!bits)
-            continue;
-        const v_float32x4 frac = v_load(pf + q);
-        v_store_aligned(wt[0], one / (one + (two + frac) * vstep));
-        v_store_aligned(wt[1], one / (one + (one + frac) * vstep));
-        v_store_aligned(wt[2], one / (one + frac * vstep));
-        v_store_aligned(wt[3], one / (one + (one - frac) * vstep));
-        v_store_aligned(wt[4], one / (one + (two - frac) * vstep));
-        auto add = [&](int j) {
-            float* cell = plane + pd[q + j];
-            cell[-2] += wt[0][j];
-            cell[-1] += wt[1][j];
-            cell[0] += wt[2][j];
-            cell[1] += wt[3][j];
-            cell[2] += wt[4][j];
-        };
-        if (bits == 15)
-        {
-            add(0);
-            add(1);
-            add(2);
-            add(3);
-            continue;
-        }
-        for (int b = bits; b; b &= b - 1)
-            add(trailingZeros32((unsigned)b));
+        if (bits)
+            votes.lanes(plane, pd + q, v_load(pf + q), bits);
     }
 #endif
     for (; q < pairs; ++q)
-    {
-        if (!hot[pd[q]])
-            continue;
-        const float frac = pf[q];
-        float* cell = plane + pd[q];
-        cell[-2] += 1.f / (1.f + (2.f + frac) * step);
-        cell[-1] += 1.f / (1.f + (1.f + frac) * step);
-        cell[0] += 1.f / (1.f + frac * step);
-        cell[1] += 1.f / (1.f + (1.f - frac) * step);
-        cell[2] += 1.f / (1.f + (2.f - frac) * step);
-    }
+        if (hot[pd[q]])
+            votes.point(plane, pd[q], pf[q]);
 }
 
 /* The bounded vote of one row over the points of @p runs (ranges of the arrays sx, sy, sa, in the
