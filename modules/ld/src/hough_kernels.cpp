@@ -72,6 +72,17 @@ struct RowKernels::RowBand
     }
     // Line cos(beta) x + sin(beta) y + d = 0 through the point: d = -(c x + s y).
     float cellPos(float x, float y) const { return -(c * x + s * y) * invStep + offset; }
+    //! The nearest cell of the point (x, y), its position within it (frac), and [lo, hi] widened
+    //! to the cells it votes for: what the full vote and the bounded one both locate.
+    int locate(float x, float y, float& frac, int& lo, int& hi) const
+    {
+        const float pos = cellPos(x, y);
+        const int d0 = (int)std::floor(pos);
+        frac = pos - d0;
+        lo = std::min(lo, d0 - 2);
+        hi = std::max(hi, d0 + 2);
+        return d0;
+    }
 };
 
 #if CV_SIMD128
@@ -104,6 +115,19 @@ struct RowKernels::RowBandLanes
     v_float32x4 cellPos(const float* sx, const float* sy, int k) const
     {
         return (zero - (vc * v_load(sx + k) + vs * v_load(sy + k))) * vinvStep + voffset;
+    }
+    //! RowBand::locate for the lanes of @p inside; vlo and vhi hold their least and greatest
+    //! nearest cells.
+    v_int32x4 locate(const float* sx, const float* sy, int k, const v_float32x4& inside, v_float32x4& frac,
+                     v_int32x4& vlo, v_int32x4& vhi) const
+    {
+        const v_float32x4 pos = cellPos(sx, sy, k);
+        const v_int32x4 d0 = v_floor(pos);
+        frac = pos - v_cvt_f32(d0);
+        const v_int32x4 in = v_reinterpret_as_s32(inside);
+        vlo = v_min(vlo, v_select(in, d0, vlo));
+        vhi = v_max(vhi, v_select(in, d0, vhi));
+        return d0;
     }
     v_float32x4 vc, vs, vbeta, vmaxAngle, vhalfPi, vpi, vinvStep, voffset, zero;
     v_int32x4 lane;
@@ -212,13 +236,9 @@ void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, in
         const int bits = v_signmask(inside);
         if (!bits)
             continue;
-        const v_float32x4 cellPos = lanes.cellPos(sx, sy, k);
-        const v_int32x4 d0 = v_floor(cellPos);
-        const v_int32x4 in = v_reinterpret_as_s32(inside);
-        vlo = v_min(vlo, v_select(in, d0, vlo));
-        vhi = v_max(vhi, v_select(in, d0, vhi));
-        v_store_aligned(d0s, d0);
-        votes.lanes(plane, d0s, cellPos - v_cvt_f32(d0), bits);
+        v_float32x4 frac;
+        v_store_aligned(d0s, lanes.locate(sx, sy, k, inside, frac, vlo, vhi));
+        votes.lanes(plane, d0s, frac, bits);
     }
     lo = v_reduce_min(vlo) - 2;
     hi = v_reduce_max(vhi) + 2;
@@ -227,11 +247,9 @@ void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, in
     {
         if (!band.contains(sa[k]))
             continue;
-        const float cellPos = band.cellPos(sx[k], sy[k]);
-        const int d0 = (int)std::floor(cellPos);
-        votes.point(plane, d0, cellPos - d0);
-        lo = std::min(lo, d0 - 2);
-        hi = std::max(hi, d0 + 2);
+        float frac;
+        const int d0 = band.locate(sx[k], sy[k], frac, lo, hi);
+        votes.point(plane, d0, frac);
     }
     loOut = lo;
     hiOut = hi;
@@ -258,14 +276,11 @@ int RowKernels::locateRange(Worker& w, Count* counts, const float* sx, const flo
         const v_float32x4 inside = lanes.inside(sa, k, end);
         if (!v_check_any(inside))
             continue;
-        const v_float32x4 cellPos = lanes.cellPos(sx, sy, k);
-        const v_int32x4 d0 = v_floor(cellPos);
-        const v_int32x4 in = v_reinterpret_as_s32(inside);
-        vlo = v_min(vlo, v_select(in, d0, vlo));
-        vhi = v_max(vhi, v_select(in, d0, vhi));
-        const v_int32x4 vcell = v_select(in, d0, vdead);
+        v_float32x4 frac;
+        const v_int32x4 d0 = lanes.locate(sx, sy, k, inside, frac, vlo, vhi);
+        const v_int32x4 vcell = v_select(v_reinterpret_as_s32(inside), d0, vdead);
         v_store(pd + m, vcell);
-        v_store(pf + m, cellPos - v_cvt_f32(d0));
+        v_store(pf + m, frac);
         // Lanes outside the band count at the dead cell, whose count is never read: no masking.
         // 16-bit integer counts: an integer add is a third of the latency of a float one in the
         // chain of read-modify-writes the points of one line make on their cell, and half the
@@ -283,14 +298,10 @@ int RowKernels::locateRange(Worker& w, Count* counts, const float* sx, const flo
     {
         if (!band.contains(sa[k]))
             continue;
-        const float cellPos = band.cellPos(sx[k], sy[k]);
-        const int d0 = (int)std::floor(cellPos);
+        const int d0 = band.locate(sx[k], sy[k], pf[m], lo, hi);
         pd[m] = d0;
-        pf[m] = cellPos - d0;
         ++m;
         ++counts[d0];
-        lo = std::min(lo, d0 - 2);
-        hi = std::max(hi, d0 + 2);
     }
     loOut = lo;
     hiOut = hi;
