@@ -14,10 +14,11 @@ if(PROJECT_VERSION AND NOT LD_C_VERSION VERSION_EQUAL PROJECT_VERSION)
                          "update LD_VERSION_* in ld.h (and read its ABI rules first)")
 endif()
 
-add_library(ld_c_objects OBJECT src/ld_c.cpp src/ld_c_io.cpp src/ld_c_internal.hpp include/ld/ld.h)
+add_library(ld_c_objects OBJECT src/ld_c.cpp src/ld_c_io.cpp src/ld_c_internal.hpp src/ld_c_param_field.hpp include/ld/ld.h)
 target_include_directories(ld_c_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ld_c_objects PRIVATE ld)
+# ld_private_headers: the core's table of parameters (params_table.hpp).
+target_link_libraries(ld_c_objects PRIVATE ld ld_private_headers)
 target_compile_definitions(ld_c_objects PRIVATE LD_C_BUILDING)
 set_target_properties(ld_c_objects PROPERTIES
   POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)

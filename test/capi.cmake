@@ -65,6 +65,8 @@ include(GoogleTest)
 add_executable(ld_capi_test_semantics ${LD_CAPI_TEST_DIR}/test_capi_semantics.cpp)
 # renderDistortedScene uses imgcodecs (see ld_capi_scene).
 target_link_libraries(ld_capi_test_semantics PRIVATE ld_c_static ld ld_synthetic opencv_imgcodecs GTest::gtest GTest::gtest_main)
+# ld_c_param_field.hpp: ld_params' fields read through ld_param_info's offsets, as libld_c reads them.
+target_include_directories(ld_capi_test_semantics PRIVATE ${PROJECT_SOURCE_DIR}/capi/src)
 gtest_discover_tests(ld_capi_test_semantics TEST_PREFIX capi_semantics. PROPERTIES LABELS capi TIMEOUT 300
                      DISCOVERY_TIMEOUT 60)
 

@@ -2,14 +2,16 @@
 // every exception into a status and a thread-local message: nothing thrown may reach a C caller.
 #include "ld/ld.h"
 #include "ld_c_internal.hpp"
+#include "ld_c_param_field.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ld.hpp>
 
-// The core's table of parameters (private to this project, not installed): ld_params' fields
-// and their copies to and from cv::ld::EstimationParams are generated from it.
-#include "../../modules/ld/src/params_table.hpp"
+// The core's table of parameters (modules/ld/src, private to this project, not installed; the
+// target ld_private_headers): ld_params' fields and their copies to and from
+// cv::ld::EstimationParams are generated from it.
+#include "params_table.hpp"
 
 #include <algorithm>
 #include <climits>
@@ -336,28 +338,12 @@ static_assert((int)LD_STAGE_EDGES == (int)cv::ld::PARAM_STAGE_EDGES &&
 
 double fieldValue(const ld_params& p, const CField& f)
 {
-    const char* at = reinterpret_cast<const char*>(&p) + f.offset;
-    if (f.type == cv::ld::PARAM_TYPE_DOUBLE)
-    {
-        double v;
-        std::memcpy(&v, at, sizeof v);
-        return v;
-    }
-    int v;
-    std::memcpy(&v, at, sizeof v);
-    return v;
+    return ld_c_internal::paramField(p, f.offset, f.type == cv::ld::PARAM_TYPE_DOUBLE);
 }
 
 void setField(ld_params& p, const CField& f, double value)
 {
-    char* at = reinterpret_cast<char*>(&p) + f.offset;
-    if (f.type == cv::ld::PARAM_TYPE_DOUBLE)
-        std::memcpy(at, &value, sizeof value);
-    else
-    {
-        const int v = (int)value;
-        std::memcpy(at, &v, sizeof v);
-    }
+    ld_c_internal::setParamField(p, f.offset, f.type == cv::ld::PARAM_TYPE_DOUBLE, value);
 }
 
 //! The core's parameters of a caller's (complete) ld_params, validated: a bad one fails naming its field.

@@ -58,6 +58,11 @@ if(LD_HAVE_CERES)
   target_link_libraries(ld PRIVATE Ceres::ceres)
 endif()
 
+# ld's private headers (src/: the table of parameters, the detail references of the Hough stage,
+# ld_config.hpp) for ld's own C API, tests and tools; never installed nor exported.
+add_library(ld_private_headers INTERFACE)
+target_include_directories(ld_private_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR})
+
 # The scene renderer of the tests, the benchmarks and ld_correct --demo (not part of ld).
 add_subdirectory(test/synthetic)
 
@@ -65,10 +70,10 @@ if(LD_BUILD_TESTS)
   file(GLOB LD_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test/*.cpp)
   add_executable(ld_test_module ${LD_TEST_SOURCES})
   # test_hough_kernels.cpp builds both voting kernels through the library's internal header
-  target_include_directories(ld_test_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_include_directories(ld_test_module PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
   # test_data.hpp resolves a relative LD_TEST_DATA (CI: ../shared/data) against the project root
   target_compile_definitions(ld_test_module PRIVATE LD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(ld_test_module PRIVATE ld ld_synthetic opencv_imgcodecs GTest::gtest)
+  target_link_libraries(ld_test_module PRIVATE ld ld_private_headers ld_synthetic opencv_imgcodecs GTest::gtest)
   include(GoogleTest)
   gtest_discover_tests(ld_test_module DISCOVERY_TIMEOUT 60)
   # The same tests of the Hough stage on the baseline kernels, as a processor without SSE4.1 runs

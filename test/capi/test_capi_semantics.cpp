@@ -2,6 +2,7 @@
 // pixels and points, for every image format it accepts and for strided views.
 #include <ld/ld.h>
 #include "capi_test_mat.hpp"
+#include "ld_c_param_field.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
@@ -453,30 +454,15 @@ TEST(CapiStructs, OutputsWriteNoFurtherThanStructSize)
 
 namespace {
 
+// The field a row describes, read and written through its offset as a C caller would.
 double fieldAt(const ld_params& p, const ld_param_info& info)
 {
-    const char* at = reinterpret_cast<const char*>(&p) + info.offset;
-    if (info.type == LD_PARAM_DOUBLE)
-    {
-        double v;
-        std::memcpy(&v, at, sizeof v);
-        return v;
-    }
-    int v;
-    std::memcpy(&v, at, sizeof v);
-    return v;
+    return ld_c_internal::paramField(p, info.offset, info.type == LD_PARAM_DOUBLE);
 }
 
 void setFieldAt(ld_params& p, const ld_param_info& info, double value)
 {
-    char* at = reinterpret_cast<char*>(&p) + info.offset;
-    if (info.type == LD_PARAM_DOUBLE)
-        std::memcpy(at, &value, sizeof value);
-    else
-    {
-        const int v = (int)value;
-        std::memcpy(at, &v, sizeof v);
-    }
+    ld_c_internal::setParamField(p, info.offset, info.type == LD_PARAM_DOUBLE, value);
 }
 
 ld_param_info describe(size_t i)

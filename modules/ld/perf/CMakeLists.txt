@@ -5,8 +5,7 @@
 # validation doc/performance.md quotes); needs no Google Benchmark.
 add_executable(ld_validate_search ${CMAKE_CURRENT_SOURCE_DIR}/tools/ld_validate_search.cpp)
 # It compares the fast search with houghScoreAtP, a private reference of src/improved_hough.hpp.
-target_include_directories(ld_validate_search PRIVATE ${PROJECT_SOURCE_DIR}/modules/ld/src)
-target_link_libraries(ld_validate_search PRIVATE ld ld_synthetic)
+target_link_libraries(ld_validate_search PRIVATE ld ld_private_headers ld_synthetic)
 set_target_properties(ld_validate_search PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 find_package(benchmark QUIET)
