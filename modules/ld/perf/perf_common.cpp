@@ -14,12 +14,7 @@ const cv::Mat& scene(int sizeIndex)
     auto it = cache.find(sizeIndex);
     if (it != cache.end())
         return it->second;
-    cv::ld::SyntheticSceneParams sp;
-    sp.kind = cv::ld::SCENE_FACADE;
-    sp.size = kSizes[sizeIndex];
-    sp.p = 1.23;
-    sp.noiseSigma = 2.0;
-    sp.seed = 7;
+    const cv::ld::SyntheticSceneParams sp(cv::ld::SCENE_FACADE, kSizes[sizeIndex], 1.23, 2.0, 7);
     cv::ld::DivisionModel truth;
     return cache.emplace(sizeIndex, cv::ld::renderDistortedScene(sp, truth)).first->second;
 }

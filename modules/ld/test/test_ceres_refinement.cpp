@@ -199,14 +199,30 @@ TEST(CeresRefinement, RecoversTheCentreFromExactLines)
     }
 }
 
+/** A two-parameter barrel lens about an off-centre point: the centre moved by (25, -15) px from
+the image centre of 800x600, p = 0.6 and k2 r_max^4 = -0.15, with r_max from that centre. */
+struct OffCentreK2Lens
+{
+    const Size size{ 800, 600 };
+    const Point2d c = imageCenter(size) + Point2d(25, -15);
+    const double rMax = maxRadius(size, c);
+    DivisionModel model = withK2(DivisionModel::fromPWithCenter(0.6, c, rMax), -0.15 / std::pow(rMax, 4));
+
+    static DivisionModel withK2(DivisionModel m, double k2)
+    {
+        m.k2 = k2;
+        return m;
+    }
+};
+
 TEST(CeresRefinement, RecoversK2AndTheCentreFromExactLines)
 {
     LD_SKIP_WITHOUT_CERES();
-    const Size size(800, 600);
-    const Point2d c = imageCenter(size) + Point2d(25, -15);
-    const double rMax = maxRadius(size, c);
-    DivisionModel truth = DivisionModel::fromPWithCenter(0.6, c, rMax);
-    truth.k2 = -0.15 / std::pow(rMax, 4);
+    const OffCentreK2Lens lens;
+    const Size size = lens.size;
+    const Point2d c = lens.c;
+    const double rMax = lens.rMax;
+    const DivisionModel truth = lens.model;
     ASSERT_TRUE(truth.isOneToOne(rMax));
     const std::vector<DetectedLine> lines = exactLines(truth, size);
     const RefinementResult r = refineDivisionModelCeres(lines, DivisionModel::fromP(0.6, size), size,
@@ -458,11 +474,9 @@ TEST(CeresRefinement, TwoParameterBarrelInverseReachesThePole)
 {
     // Barrel k1 and k2 < 0: the denominator vanishes past r_max and the corrected radius grows
     // without bound, so every corrected radius has a distorted one (this used to return -1).
-    const Size size(800, 600);
-    const Point2d c = imageCenter(size) + Point2d(25, -15);
-    const double rMax = maxRadius(size, c);
-    DivisionModel m = DivisionModel::fromPWithCenter(0.6, c, rMax);
-    m.k2 = -0.15 / std::pow(rMax, 4);
+    const OffCentreK2Lens lens;
+    const double rMax = lens.rMax;
+    const DivisionModel m = lens.model;
     ASSERT_TRUE(m.isOneToOne(rMax));
     for (double r = 1; r <= rMax; r += 7)
         EXPECT_NEAR(m.distortRadius(m.undistortRadius(r)), r, 1e-9 * r) << "r = " << r;

@@ -22,14 +22,8 @@ struct Edges
 
 Edges sceneEdges(int kind, Size size, double p, double noise, int seed)
 {
-    SyntheticSceneParams sp;
-    sp.kind = kind;
-    sp.size = size;
-    sp.p = p;
-    sp.noiseSigma = noise;
-    sp.seed = seed;
     DivisionModel truth;
-    const Mat image = renderDistortedScene(sp, truth);
+    const Mat image = renderDistortedScene(SyntheticSceneParams(kind, size, p, noise, seed), truth);
     std::vector<Point2f> points;
     std::vector<float> orientations;
     detectOrientedEdges(image, points, orientations);

@@ -18,13 +18,8 @@ visible: the rest is a flat sky of the scene's median grey. Rendered without noi
 has no edge at all and the picture really holds only the few lines of its corner. */
 Mat fewLineFacade(double p, int seed, Rect keep, Size size = Size(640, 480))
 {
-    SyntheticSceneParams sp;
-    sp.kind = SCENE_FACADE;
-    sp.size = size;
-    sp.p = p;
-    sp.seed = seed;
     DivisionModel truth;
-    const Mat full = renderDistortedScene(sp, truth);
+    const Mat full = renderDistortedScene(SyntheticSceneParams(SCENE_FACADE, size, p, 0.0, seed), truth);
     Mat sorted;
     cv::sort(full.reshape(1, 1), sorted, SORT_ASCENDING);
     Mat out(full.size(), full.type(), Scalar::all(sorted.at<uchar>(0, sorted.cols / 2)));

@@ -19,7 +19,7 @@ using namespace cv;
 using namespace cv::ld;
 
 const Size kSizes[] = { Size(640, 480), Size(1280, 720) };
-const double kBarrelP[] = { 0.1, 0.3, 0.6, 1.0 };
+const std::vector<double> kBarrelP = { 0.1, 0.3, 0.6, 1.0 };
 // The brief's accuracy target, in pixels.
 const double kTolerance = 0.25;
 
@@ -137,64 +137,82 @@ void expectReportedIsMeasured(const OpenCVCameraExport& e, const MapComparison& 
     EXPECT_NEAR(e.rmsError, c.rmsError, 1e-9 + 1e-9 * c.rmsError);
 }
 
-TEST(OpenCVExport, RationalMapsReproduceTheDivisionModel)
+// The largest distance, over every pixel, between cv::undistortPoints through the export, run for
+// its undistortPointsIterations (or, with @p opencvDefault, OpenCV's default criteria), and ld's
+// exact inverse.
+double rationalPointError(const OpenCVCameraExport& e, const DivisionModel& model, Size size,
+                          bool opencvDefault = false)
+{
+    const std::vector<Point2d> pts = everyPixel(size);
+    std::vector<Point2d> expected, got;
+    undistortPointsDivision(pts, expected, model);
+    if (opencvDefault)
+        undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix);
+    else
+        undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix,
+                        TermCriteria(TermCriteria::COUNT, e.undistortPointsIterations, 0));
+    return maxDistance(got, expected);
+}
+
+// Runs @p check on the model of every p of @p ps about the centre of every size of kSizes, with its
+// export by @p exportModel, inside a trace that names the size and p.
+void forEachExport(const std::vector<double>& ps, OpenCVCameraExport (*exportModel)(const DivisionModel&, Size),
+                   const std::function<void(Size, double, const DivisionModel&, const OpenCVCameraExport&)>& check)
 {
     for (Size size : kSizes)
-        for (double p : kBarrelP)
+        for (double p : ps)
         {
             SCOPED_TRACE(cv::format("%dx%d, p = %g", size.width, size.height, p));
             const DivisionModel model = DivisionModel::fromP(p, size);
-            const OpenCVCameraExport e = exportRationalModel(model, size);
-            EXPECT_EQ(e.model, OPENCV_MODEL_RATIONAL);
-            EXPECT_EQ(e.imageSize, size);
-            expectPinholeK(e, model);
-            ASSERT_EQ(e.distCoeffs.type(), CV_64FC1);
-            ASSERT_EQ(e.distCoeffs.rows, 1);
-            ASSERT_EQ(e.distCoeffs.cols, 8);
-            EXPECT_EQ(e.distCoeffs.at<double>(2), 0.0); // p1
-            EXPECT_EQ(e.distCoeffs.at<double>(3), 0.0); // p2
-            // The fitted range covers every image pixel's corrected position.
-            EXPECT_GE(e.fitRadius, model.undistortRadius(maxRadius(size, model.center)));
-
-            const MapComparison c = compareWithExact(e, model);
-            // Barrel: every output pixel has its source in the image.
-            EXPECT_EQ(c.compared, static_cast<long>(size.area()));
-            EXPECT_LE(c.maxError, kTolerance);
-            expectReportedIsMeasured(e, c);
-
-            // No fold: the exported radial map increases over the whole fitted range.
-            const double f = e.cameraMatrix(0, 0), rhoFit = e.fitRadius / f;
-            double previous = 0.0;
-            for (int i = 1; i <= 20000; ++i)
-            {
-                const double v = rationalForward(e.distCoeffs, rhoFit * i / 20000);
-                ASSERT_GT(v, previous) << "fold at rho = " << rhoFit * i / 20000;
-                previous = v;
-            }
+            check(size, p, model, exportModel(model, size));
         }
+}
+
+TEST(OpenCVExport, RationalMapsReproduceTheDivisionModel)
+{
+    forEachExport(kBarrelP, exportRationalModel,
+                  [&](Size size, double, const DivisionModel& model, const OpenCVCameraExport& e) {
+        EXPECT_EQ(e.model, OPENCV_MODEL_RATIONAL);
+        EXPECT_EQ(e.imageSize, size);
+        expectPinholeK(e, model);
+        ASSERT_EQ(e.distCoeffs.type(), CV_64FC1);
+        ASSERT_EQ(e.distCoeffs.rows, 1);
+        ASSERT_EQ(e.distCoeffs.cols, 8);
+        EXPECT_EQ(e.distCoeffs.at<double>(2), 0.0); // p1
+        EXPECT_EQ(e.distCoeffs.at<double>(3), 0.0); // p2
+        // The fitted range covers every image pixel's corrected position.
+        EXPECT_GE(e.fitRadius, model.undistortRadius(maxRadius(size, model.center)));
+
+        const MapComparison c = compareWithExact(e, model);
+        // Barrel: every output pixel has its source in the image.
+        EXPECT_EQ(c.compared, static_cast<long>(size.area()));
+        EXPECT_LE(c.maxError, kTolerance);
+        expectReportedIsMeasured(e, c);
+
+        // No fold: the exported radial map increases over the whole fitted range.
+        const double f = e.cameraMatrix(0, 0), rhoFit = e.fitRadius / f;
+        double previous = 0.0;
+        for (int i = 1; i <= 20000; ++i)
+        {
+            const double v = rationalForward(e.distCoeffs, rhoFit * i / 20000);
+            ASSERT_GT(v, previous) << "fold at rho = " << rhoFit * i / 20000;
+            previous = v;
+        }
+    });
 }
 
 TEST(OpenCVExport, RationalUndistortPointsReproducesTheDivisionModel)
 {
-    for (Size size : kSizes)
-        for (double p : kBarrelP)
-        {
-            SCOPED_TRACE(cv::format("%dx%d, p = %g", size.width, size.height, p));
-            const DivisionModel model = DivisionModel::fromP(p, size);
-            const OpenCVCameraExport e = exportRationalModel(model, size);
-            ASSERT_GT(e.undistortPointsIterations, 0);
-            const std::vector<Point2d> pts = everyPixel(size);
-            std::vector<Point2d> expected, got;
-            undistortPointsDivision(pts, expected, model);
-            undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix,
-                            TermCriteria(TermCriteria::COUNT, e.undistortPointsIterations, 0));
-            const double err = maxDistance(got, expected);
-            EXPECT_LE(err, kTolerance);
-            // What undistortPointsIterations promises: within 0.01 px of the exact inverse, which is
-            // itself within maxPointError of ld (measured there on radii 0.25 px apart, hence the
-            // small slack).
-            EXPECT_LE(err, e.maxPointError + 0.01 + 1e-3);
-        }
+    forEachExport(kBarrelP, exportRationalModel,
+                  [&](Size size, double, const DivisionModel& model, const OpenCVCameraExport& e) {
+        ASSERT_GT(e.undistortPointsIterations, 0);
+        const double err = rationalPointError(e, model, size);
+        EXPECT_LE(err, kTolerance);
+        // What undistortPointsIterations promises: within 0.01 px of the exact inverse, which is
+        // itself within maxPointError of ld (measured there on radii 0.25 px apart, hence the
+        // small slack).
+        EXPECT_LE(err, e.maxPointError + 0.01 + 1e-3);
+    });
 }
 
 // cv::undistortPoints without a TermCriteria stops after 5 fixed-point iterations; the header
@@ -202,25 +220,18 @@ TEST(OpenCVExport, RationalUndistortPointsReproducesTheDivisionModel)
 TEST(OpenCVExport, DefaultUndistortPointsIterationsSufficeOnlyForMildDistortion)
 {
     const Size size(640, 480);
-    const std::vector<Point2d> pts = everyPixel(size);
     {
         const DivisionModel model = DivisionModel::fromP(0.1, size);
         const OpenCVCameraExport e = exportRationalModel(model, size);
         EXPECT_LE(e.undistortPointsIterations, 5);
-        std::vector<Point2d> expected, got;
-        undistortPointsDivision(pts, expected, model);
-        undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix);
-        EXPECT_LE(maxDistance(got, expected), kTolerance);
+        EXPECT_LE(rationalPointError(e, model, size, true), kTolerance);
     }
     {
         const DivisionModel model = DivisionModel::fromP(1.0, size);
         const OpenCVCameraExport e = exportRationalModel(model, size);
         EXPECT_GT(e.undistortPointsIterations, 5);
-        std::vector<Point2d> expected, got;
-        undistortPointsDivision(pts, expected, model);
-        undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix);
         // The fit is within 0.003 px (previous tests); this is the unconverged iteration alone.
-        EXPECT_GT(maxDistance(got, expected), 1.0);
+        EXPECT_GT(rationalPointError(e, model, size, true), 1.0);
     }
 }
 
@@ -281,33 +292,29 @@ TEST(OpenCVExport, UndistortReproducesLdsDefaultFraming)
 TEST(OpenCVExport, FisheyeReproducesTheDivisionModel)
 {
     const double kFisheyeTolerance = 0.01;
-    for (Size size : kSizes)
-        for (double p : kBarrelP)
-        {
-            SCOPED_TRACE(cv::format("%dx%d, p = %g", size.width, size.height, p));
-            const DivisionModel model = DivisionModel::fromP(p, size);
-            const OpenCVCameraExport e = exportFisheyeModel(model, size);
-            EXPECT_EQ(e.model, OPENCV_MODEL_FISHEYE);
-            expectPinholeK(e, model);
-            ASSERT_EQ(e.distCoeffs.type(), CV_64FC1);
-            ASSERT_EQ(e.distCoeffs.rows, 1);
-            ASSERT_EQ(e.distCoeffs.cols, 4);
-            // cv::fisheye::undistortPoints clips theta_d at pi/2: the corners must stay below.
-            EXPECT_LT(maxRadius(size, model.center) / e.cameraMatrix(0, 0), CV_PI / 2);
+    forEachExport(kBarrelP, exportFisheyeModel,
+                  [&](Size size, double, const DivisionModel& model, const OpenCVCameraExport& e) {
+        EXPECT_EQ(e.model, OPENCV_MODEL_FISHEYE);
+        expectPinholeK(e, model);
+        ASSERT_EQ(e.distCoeffs.type(), CV_64FC1);
+        ASSERT_EQ(e.distCoeffs.rows, 1);
+        ASSERT_EQ(e.distCoeffs.cols, 4);
+        // cv::fisheye::undistortPoints clips theta_d at pi/2: the corners must stay below.
+        EXPECT_LT(maxRadius(size, model.center) / e.cameraMatrix(0, 0), CV_PI / 2);
 
-            const MapComparison c = compareWithExact(e, model);
-            EXPECT_EQ(c.compared, static_cast<long>(size.area()));
-            EXPECT_LE(c.maxError, kFisheyeTolerance);
-            expectReportedIsMeasured(e, c);
+        const MapComparison c = compareWithExact(e, model);
+        EXPECT_EQ(c.compared, static_cast<long>(size.area()));
+        EXPECT_LE(c.maxError, kFisheyeTolerance);
+        expectReportedIsMeasured(e, c);
 
-            ASSERT_GT(e.undistortPointsIterations, 0);
-            EXPECT_LE(e.undistortPointsIterations, 10);
-            const std::vector<Point2d> pts = everyPixel(size);
-            std::vector<Point2d> expected, got;
-            undistortPointsDivision(pts, expected, model);
-            fisheye::undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix);
-            EXPECT_LE(maxDistance(got, expected), kFisheyeTolerance);
-        }
+        ASSERT_GT(e.undistortPointsIterations, 0);
+        EXPECT_LE(e.undistortPointsIterations, 10);
+        const std::vector<Point2d> pts = everyPixel(size);
+        std::vector<Point2d> expected, got;
+        undistortPointsDivision(pts, expected, model);
+        fisheye::undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix);
+        EXPECT_LE(maxDistance(got, expected), kFisheyeTolerance);
+    });
 }
 
 // Pincushion models: the fitted range stops at the image's corrected corner, and past it no output
@@ -315,30 +322,21 @@ TEST(OpenCVExport, FisheyeReproducesTheDivisionModel)
 // fixed-point undistortPoints diverges at the corners, which the export reports as -1.
 TEST(OpenCVExport, RationalPincushionNeitherFoldsNorHidesItsError)
 {
-    for (Size size : kSizes)
-        for (double p : { -0.1, -0.2, -0.3 })
+    forEachExport({ -0.1, -0.2, -0.3 }, exportRationalModel,
+                  [&](Size size, double p, const DivisionModel& model, const OpenCVCameraExport& e) {
+        const MapComparison c = compareWithExact(e, model);
+        EXPECT_LT(c.compared, static_cast<long>(size.area())); // the frame corners have no source
+        EXPECT_EQ(c.foldedIn, 0);
+        EXPECT_LE(c.maxError, kTolerance);
+        expectReportedIsMeasured(e, c);
+        if (p > -0.25)
         {
-            SCOPED_TRACE(cv::format("%dx%d, p = %g", size.width, size.height, p));
-            const DivisionModel model = DivisionModel::fromP(p, size);
-            const OpenCVCameraExport e = exportRationalModel(model, size);
-            const MapComparison c = compareWithExact(e, model);
-            EXPECT_LT(c.compared, static_cast<long>(size.area())); // the frame corners have no source
-            EXPECT_EQ(c.foldedIn, 0);
-            EXPECT_LE(c.maxError, kTolerance);
-            expectReportedIsMeasured(e, c);
-            if (p > -0.25)
-            {
-                ASSERT_GT(e.undistortPointsIterations, 0);
-                const std::vector<Point2d> pts = everyPixel(size);
-                std::vector<Point2d> expected, got;
-                undistortPointsDivision(pts, expected, model);
-                undistortPoints(pts, got, e.cameraMatrix, e.distCoeffs, noArray(), e.cameraMatrix,
-                                TermCriteria(TermCriteria::COUNT, e.undistortPointsIterations, 0));
-                EXPECT_LE(maxDistance(got, expected), kTolerance);
-            }
-            else
-                EXPECT_EQ(e.undistortPointsIterations, -1);
+            ASSERT_GT(e.undistortPointsIterations, 0);
+            EXPECT_LE(rationalPointError(e, model, size), kTolerance);
         }
+        else
+            EXPECT_EQ(e.undistortPointsIterations, -1);
+    });
 }
 
 // Where the fisheye model fits badly (pincushion), the export says so rather than hiding it.

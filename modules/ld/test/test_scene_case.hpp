@@ -27,14 +27,9 @@ inline std::ostream& operator<<(std::ostream& os, const SceneCase& c)
 //! The scene of @p c (its layout and noise from @p seed); its true model in @p truth.
 inline cv::Mat renderScene(const SceneCase& c, int seed, cv::ld::DivisionModel& truth)
 {
-    cv::ld::SyntheticSceneParams sp;
-    sp.kind = c.kind;
-    sp.size = c.size;
-    sp.p = c.p;
-    sp.noiseSigma = c.noise;
+    cv::ld::SyntheticSceneParams sp(c.kind, c.size, c.p, c.noise, seed);
     sp.jpegQuality = c.jpeg;
     sp.color = c.color;
-    sp.seed = seed;
     return cv::ld::renderDistortedScene(sp, truth);
 }
 

@@ -18,12 +18,7 @@ int main(int argc, char** argv)
         return 2;
     }
     // The parameters of ld_perf::scene (perf/perf_common.cpp).
-    cv::ld::SyntheticSceneParams sp;
-    sp.kind = cv::ld::SCENE_FACADE;
-    sp.size = cv::Size(w, h);
-    sp.p = 1.23;
-    sp.noiseSigma = 2.0;
-    sp.seed = 7;
+    const cv::ld::SyntheticSceneParams sp(cv::ld::SCENE_FACADE, cv::Size(w, h), 1.23, 2.0, 7);
     cv::ld::DivisionModel truth;
     try
     {

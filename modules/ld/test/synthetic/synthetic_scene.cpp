@@ -27,6 +27,16 @@ SyntheticSceneParams::SyntheticSceneParams()
 {
 }
 
+SyntheticSceneParams::SyntheticSceneParams(int kind_, Size size_, double p_, double noiseSigma_, int seed_)
+    : SyntheticSceneParams()
+{
+    kind = kind_;
+    size = size_;
+    p = p_;
+    noiseSigma = noiseSigma_;
+    seed = seed_;
+}
+
 namespace {
 
 // Each distorted pixel averages kSupersampling^2 samples: the periphery of a strong barrel

@@ -33,6 +33,8 @@ struct SyntheticSceneParams
     //! SCENE_FACADE, 640x480, p = 1, image centre, k2 = 0, no noise, no JPEG, curved
     //! distractors on, seed 1, gray.
     SyntheticSceneParams();
+    //! The scene most tests and benchmarks render: these five, the rest at the defaults above.
+    SyntheticSceneParams(int kind, Size size, double p, double noiseSigma = 0.0, int seed = 1);
 
     int kind;        //!< a SceneKind (SCENE_FACADE)
     Size size;       //!< size of the distorted image, 8x8 to 8000x8000 (640x480)
