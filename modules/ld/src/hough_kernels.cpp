@@ -32,6 +32,9 @@ private:
     struct RowBand;       // the band of one row: which points, where along the row
     struct RowBandLanes;  // the same four points at a time
     RowBand rowBand(int row) const;
+    template <typename Sink>
+    static void scanBand(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
+                         Sink& sink, int& lo, int& hi);
     void voteRange(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
                    float* plane, int& lo, int& hi) const;
     template <typename Count>
@@ -218,17 +221,20 @@ RowKernels::RowBand RowKernels::rowBand(int row) const
     return b;
 }
 
-/* The votes of the sorted points [begin, end) for the row of angle beta (PointVotes). */
+/* The points of the band among the sorted points [begin, end), in point order, each located by
+RowBand::locate, [lo, hi] widened to the cells they vote for: four at a time,
+sink.lanes(inside, bits, d0, frac) with the lanes of the band in inside and bits, then one at a
+time, sink.point(d0, frac). What the full vote (voteRange) and the bounded one's first pass
+(locateRange) both walk. */
+template <typename Sink>
 LD_NO_SLP_VECTORIZE
-void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
-                           const RowBand& band, float* plane, int& loOut, int& hiOut) const
+void RowKernels::scanBand(const float* sx, const float* sy, const float* sa, int begin, int end, const RowBand& band,
+                          Sink& sink, int& loOut, int& hiOut)
 {
     int lo = loOut, hi = hiOut;
-    const PointVotes votes((float)g_.distanceStep);
     int k = begin;
 #if CV_SIMD128
     const RowBandLanes lanes(band);
-    alignas(16) int d0s[4];
     v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
     for (; k < end; k += 4)
     {
@@ -237,8 +243,8 @@ void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, in
         if (!bits)
             continue;
         v_float32x4 frac;
-        v_store_aligned(d0s, lanes.locate(sx, sy, k, inside, frac, vlo, vhi));
-        votes.lanes(plane, d0s, frac, bits);
+        const v_int32x4 d0 = lanes.locate(sx, sy, k, inside, frac, vlo, vhi);
+        sink.lanes(inside, bits, d0, frac);
     }
     lo = v_reduce_min(vlo) - 2;
     hi = v_reduce_max(vhi) + 2;
@@ -249,35 +255,51 @@ void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, in
             continue;
         float frac;
         const int d0 = band.locate(sx[k], sy[k], frac, lo, hi);
-        votes.point(plane, d0, frac);
+        sink.point(d0, frac);
     }
     loOut = lo;
     hiOut = hi;
 }
 
-/* Stage A of the bounded vote: the cell and position within it of every point of the band (as
-voteRange computes them), stored in point order, and the count of points per nearest cell. A
-lane outside the band stores deadCell() and adds 0 to its count. */
-template <typename Count>
-int RowKernels::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
-                            int begin, int end, const RowBand& band, int m, int& loOut, int& hiOut) const
+//! scanBand's sink of the full vote: every point votes (PointVotes).
+struct FullVote
 {
-    int lo = loOut, hi = hiOut;
-    int* pd = w.pairCell.data();
-    float* pf = w.pairFrac.data();
-    const int dead = deadCell();
-    int k = begin;
+    FullVote(float distanceStep, float* plane_) : votes(distanceStep), plane(plane_) {}
+    const PointVotes votes;
+    float* plane;
 #if CV_SIMD128
-    const RowBandLanes lanes(band);
-    const v_int32x4 vdead = v_setall_s32(dead);
-    v_int32x4 vlo = v_setall_s32(lo + 2), vhi = v_setall_s32(hi - 2);
-    for (; k < end; k += 4)
+    alignas(16) int d0s[4];
+    LD_NO_SLP_VECTORIZE void lanes(const v_float32x4&, int bits, const v_int32x4& d0, const v_float32x4& frac)
     {
-        const v_float32x4 inside = lanes.inside(sa, k, end);
-        if (!v_check_any(inside))
-            continue;
-        v_float32x4 frac;
-        const v_int32x4 d0 = lanes.locate(sx, sy, k, inside, frac, vlo, vhi);
+        v_store_aligned(d0s, d0);
+        votes.lanes(plane, d0s, frac, bits);
+    }
+#endif
+    LD_NO_SLP_VECTORIZE void point(int d0, float frac) { votes.point(plane, d0, frac); }
+};
+
+/* The votes of the sorted points [begin, end) for the row of angle beta. */
+void RowKernels::voteRange(const float* sx, const float* sy, const float* sa, int begin, int end,
+                           const RowBand& band, float* plane, int& lo, int& hi) const
+{
+    FullVote sink((float)g_.distanceStep, plane);
+    scanBand(sx, sy, sa, begin, end, band, sink, lo, hi);
+}
+
+/* scanBand's sink of stage A of the bounded vote: the cell and position within it of every point
+of the band, stored in point order from m on, and the count of points per nearest cell. A lane
+outside the band stores the dead cell and adds 0 to its count. */
+template <typename Count>
+struct LocatePoints
+{
+    int* pd;
+    float* pf;
+    Count* counts;
+    int m;
+#if CV_SIMD128
+    v_int32x4 vdead;
+    void lanes(const v_float32x4& inside, int, const v_int32x4& d0, const v_float32x4& frac)
+    {
         const v_int32x4 vcell = v_select(v_reinterpret_as_s32(inside), d0, vdead);
         v_store(pd + m, vcell);
         v_store(pf + m, frac);
@@ -291,21 +313,29 @@ int RowKernels::locateRange(Worker& w, Count* counts, const float* sx, const flo
         ++counts[v_extract_n<3>(vcell)];
         m += 4;
     }
-    lo = v_reduce_min(vlo) - 2;
-    hi = v_reduce_max(vhi) + 2;
 #endif
-    for (; k < end; ++k)
+    void point(int d0, float frac)
     {
-        if (!band.contains(sa[k]))
-            continue;
-        const int d0 = band.locate(sx[k], sy[k], pf[m], lo, hi);
         pd[m] = d0;
+        pf[m] = frac;
         ++m;
         ++counts[d0];
     }
-    loOut = lo;
-    hiOut = hi;
-    return m;
+};
+
+/* Stage A of the bounded vote (LocatePoints): the points of the band located, in point order,
+from pair m on; returns the new count of pairs. */
+template <typename Count>
+int RowKernels::locateRange(Worker& w, Count* counts, const float* sx, const float* sy, const float* sa,
+                            int begin, int end, const RowBand& band, int m, int& lo, int& hi) const
+{
+    LocatePoints<Count> sink{ w.pairCell.data(), w.pairFrac.data(), counts, m
+#if CV_SIMD128
+                              , v_setall_s32(deadCell())
+#endif
+    };
+    scanBand(sx, sy, sa, begin, end, band, sink, lo, hi);
+    return sink.m;
 }
 
 /* Stage B: which cells may reach the threshold. A point adds to the cells d0 - 2 ... d0 + 2 of its
