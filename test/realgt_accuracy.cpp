@@ -43,7 +43,7 @@ struct SetRun
     int failures = 0;
 };
 
-SetRun runSetUncached(const std::string& folder, int limit, int model = ld::MODEL_K1)
+SetRun runSetUncached(const std::string& folder, int limit)
 {
     SetRun s;
     s.truth = TruthSet::load(folder);
@@ -61,9 +61,7 @@ SetRun runSetUncached(const std::string& folder, int limit, int model = ld::MODE
         ld::EstimationReport r;
         try
         {
-            ld::EstimationParams params;
-            params.model = model;
-            const ld::DivisionModel m = ld::estimateDivisionModel(img, params, &r);
+            const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
             s.errors.push_back(wholeImageError(s.truth, m).rmsPx);
             s.ps.push_back(r.p);
             s.reliable.push_back(r.reliable);
@@ -244,11 +242,10 @@ const std::string& fisheyeRoomSet()
 
 TEST(RealLenses, CircularFisheyeAgainstItsProjection)
 {
-    // Inside the valid circle (the coverage of 80 degrees), where the division model of the frame
-    // has no p. The target is a median within 2 floors; the one-parameter estimates of the
-    // rendered fisheyes measure 1.7 to 2.7 floors (doc/accuracy.md: which lines a photo has decides,
-    // since no division model is this projection, and a disc one pixel wider moves a median by
-    // 0.5 px), so this asserts 2.5 and the extended model's test below the floor itself.
+    // The target: a median within 2 floors inside the valid circle (the coverage of 80
+    // degrees), where the division model of the frame has no p. The estimate fits k2 and the
+    // centre for a circular fisheye (estimation.cpp): one parameter measures 1.7 to 2.7 floors on
+    // such renders, since no division model is this projection (doc/accuracy.md).
     const SetRun& s = runSet(fisheyeRoomSet());
     EXPECT_EQ(s.failures, 0);
     EXPECT_LT(divisionFloor(s.truth).model.k1 * std::pow(ld::maxRadius(s.truth.imageSize,
@@ -259,7 +256,7 @@ TEST(RealLenses, CircularFisheyeAgainstItsProjection)
     const double med = median(s.errors);
     std::printf("fisheye room: median %.2f px, floor %.2f (%.2fx), no correction %.2f\n", med, s.floor, med / s.floor,
                 s.none);
-    EXPECT_LE(med, 2.5 * s.floor);
+    EXPECT_LE(med, 2 * s.floor);
     // Joint over the 8 photos: within 1.25 floors, the target for joint estimation.
     ld::JointEstimationReport jr;
     const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
@@ -268,15 +265,4 @@ TEST(RealLenses, CircularFisheyeAgainstItsProjection)
     EXPECT_LE(e, 1.25 * s.floor);
     EXPECT_GT(jr.joint.imageCircleRadius, 0.0);
     EXPECT_LT(jr.joint.kappa, -1.0);
-}
-
-TEST(RealLenses, CircularFisheyeExtendedModelBeatsTheOneParameterFloor)
-{
-    // A fisheye's projection is no one-parameter division model: k2 (with the centre) follows it
-    // further towards the rim than any k1 can, so k1k2-center goes below the k1 floor.
-    const SetRun s = runSetUncached(fisheyeRoomSet(), 0, ld::MODEL_K1K2_CENTER);
-    EXPECT_EQ(s.failures, 0);
-    const double med = median(s.errors);
-    std::printf("fisheye room k1k2-center: median %.2f px, one-parameter floor %.2f\n", med, s.floor);
-    EXPECT_LT(med, s.floor);
 }

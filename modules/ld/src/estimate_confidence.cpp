@@ -127,14 +127,17 @@ String imageCircleNote(const EstimationReport& report, const DivisionModel& mode
                          "radius; kappa = k1 r_max^2 = %.4g",
                          report.imageCircleRadius, report.searchRadius, report.kappa);
     const double horizon = singularRadius(model);
-    if (report.kappa <= -1.0)
+    if (!std::isfinite(report.p))
         note += format("; the model's singular circle (the horizon, 90 degrees from the axis) lies %.0f px from the "
                        "centre, inside the frame, so the lens has no p and the correction is defined inside that "
                        "circle: the corrected image shows a field of view (ld_correct --fov, default %.0f degrees)",
                        horizon, kDefaultFovDeg);
-    if (model.k2 == 0.0)
-        note += "; a one-parameter model cannot follow a fisheye's projection out to its rim, and --model "
-                "k1k2-center (or --joint over several photos) fits it closer (doc/accuracy.md)";
+    if (model.k2 != 0.0)
+        note += "; k2 and the centre were fitted too (model k1k2-center): one parameter cannot follow a fisheye's "
+                "projection out to its rim (doc/accuracy.md)";
+    else
+        note += "; a one-parameter model cannot follow a fisheye's projection out to its rim: --joint over several "
+                "photos brings it closer (doc/accuracy.md)";
     return note;
 }
 
@@ -262,11 +265,10 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     report.kappa = chosen.model.k1 * report.rMax * report.rMax;
     report.kappaStd = kappaStd * toFrame;
     if (out.searchRadius > 0)
-    {
-        const bool defined = report.kappa > -1.0;
-        report.p = defined ? -report.kappa / (1.0 + report.kappa) : std::numeric_limits<double>::quiet_NaN();
-        report.pStd = defined ? report.kappaStd * (1.0 + report.p) * (1.0 + report.p)
-                              : std::numeric_limits<double>::quiet_NaN();
+    {   // toP is NaN where the singular circle lies within r_max (k2 included)
+        report.p = chosen.model.toP(report.rMax);
+        report.pStd = std::isfinite(report.p) ? report.kappaStd * (1.0 + report.p) * (1.0 + report.p)
+                                              : std::numeric_limits<double>::quiet_NaN();
     }
 }
 

@@ -80,6 +80,16 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         detail::throwNoLinesFound("no line has enough aligned edge points to stand out from chance (min-length, "
                              "significance and extent tests)");
 
+    /* A circular fisheye is fitted with k2 and the centre (MODEL_K1K2_CENTER) where the model asked
+    for is the paper's one-parameter model: no division model is a fisheye's projection, and one
+    parameter cannot follow it from the axis to the rim (lines at 30 and at 75 degrees want kappas
+    10 % apart), so its estimates scatter at about two floors; the second term follows it (measured
+    on rendered equidistant lenses, doc/accuracy.md: medians 1.2-2.3 px against 2.8-3.6). The paper's
+    method does not cover such lenses; for every lens it does cover, MODEL_K1 stays MODEL_K1. A fit
+    that runs off falls back to the one-parameter model and says so, as for any extended model. */
+    EstimationParams stage3Params = params;
+    if (circle > 0 && params.model == MODEL_K1 && haveCeresRefinement())
+        stage3Params.model = MODEL_K1K2_CENTER;
     // Stage 3 (refinement_pipeline.cpp): the estimate of one image is the joint estimate of it.
     t = detail::nowMs();
     const Vec2d searched(report.pValues.front(), report.pValues.back());
@@ -87,7 +97,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         std::vector<detail::ImageLines> images(1);
         images[0].edges = &edges;
         images[0].lines = std::move(ls);
-        detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, params, searchRadius);
+        detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, stage3Params, searchRadius);
         o.imageCircleRadius = circle;
         return std::make_pair(std::move(o), std::move(images[0].lines));
     };
@@ -97,7 +107,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     report.timings.refine = detail::nowMs() - t;
     report.lines = std::move(lines);
     report.evidence.peakProminence = detail::peakProminence(hough.scores, hough.coarseScores);
-    detail::fillReport(report, out, params);
+    detail::fillReport(report, out, stage3Params);
     if (circle > 0)
         report.warnings.push_back(detail::imageCircleNote(report, out.chosen.model));
     report.timings.total = detail::nowMs() - tStart;

@@ -338,9 +338,20 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
     of u over the grid, and the standard deviation of what is left at the farthest corner, by
     linear propagation of the covariance, is the figure. */
     std::vector<Point2d> grid;
-    for (int gy = 0; gy <= 6; ++gy)
-        for (int gx = 0; gx <= 8; ++gx)
-            grid.emplace_back(out.imageSize.width * gx / 8.0 - 0.5, out.imageSize.height * gy / 6.0 - 0.5);
+    if (out.searchRadius > 0)
+    {   // a circular fisheye's disc: the frame beyond it has no picture (and its corners no
+        // correction), so rings over the disc, the farthest on its edge
+        const Point2d c0 = imageCenter(out.imageSize);
+        grid.push_back(c0);
+        for (int ring = 1; ring <= 4; ++ring)
+            for (int k = 0; k < 16; ++k)
+                grid.push_back(c0 + out.searchRadius * ring / 4.0 *
+                                        Point2d(std::cos(CV_PI * k / 8), std::sin(CV_PI * k / 8)));
+    }
+    else
+        for (int gy = 0; gy <= 6; ++gy)
+            for (int gx = 0; gx <= 8; ++gx)
+                grid.emplace_back(out.imageSize.width * gx / 8.0 - 0.5, out.imageSize.height * gy / 6.0 - 0.5);
     size_t far = 0;
     for (size_t g = 0; g < grid.size(); ++g)
         if (norm(grid[g] - m.center) > norm(grid[far] - m.center))

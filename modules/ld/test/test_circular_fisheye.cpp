@@ -103,11 +103,17 @@ TEST(CircularFisheye, EstimateInTheDiscReportsKappaAndNoP)
     const double rMax = maxRadius(fp.size, imageCenter(fp.size));
     EXPECT_NEAR(r.imageCircleRadius, 0.72 * rMax, 0.015 * 0.72 * rMax);
     EXPECT_DOUBLE_EQ(r.searchRadius, ld::detail::kImageCircleDisc * r.imageCircleRadius);
-    EXPECT_DOUBLE_EQ(r.rMax, rMax);
+    // One parameter cannot follow a fisheye's projection: k2 and the centre are fitted (with Ceres).
+    if (haveCeresRefinement())
+    {
+        EXPECT_EQ(r.fittedModel, MODEL_K1K2_CENTER);
+        EXPECT_LT(norm(m.center - imageCenter(fp.size)), 0.05 * rMax);
+    }
+    EXPECT_DOUBLE_EQ(r.rMax, maxRadius(fp.size, m.center));
     // The equidistant lens of 95 degrees puts its horizon (90 degrees) at 90/95 of the image circle:
-    // the model's singular circle lies inside the frame, so kappa < -1 and p is not defined.
-    EXPECT_LT(r.kappa, -1.0);
-    EXPECT_NEAR(r.kappa, m.k1 * rMax * rMax, 1e-12);
+    // the model's singular circle lies inside the frame, so p is not defined.
+    EXPECT_LT(singularRadius(m), r.rMax);
+    EXPECT_NEAR(r.kappa, m.k1 * r.rMax * r.rMax, 1e-12);
     EXPECT_TRUE(std::isnan(r.p));
     EXPECT_TRUE(std::isnan(m.pForImage(fp.size)));
     EXPECT_GT(r.kappaStd, 0.0);

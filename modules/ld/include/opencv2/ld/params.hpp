@@ -21,7 +21,11 @@ enum RefineMethod
 //! Which distortion model stage 3 fits (models past k1 need Ceres).
 enum DistortionModelKind
 {
-    MODEL_K1          = 0, //!< one-parameter division model about the image centre (the paper)
+    /** one-parameter division model about the image centre (the paper); a circular fisheye (its
+    image circle inside the frame), which the paper's method does not cover, is fitted as
+    MODEL_K1K2_CENTER when Ceres is there (one parameter cannot follow a fisheye's projection to
+    its rim): EstimationReport::fittedModel says which */
+    MODEL_K1          = 0,
     MODEL_K1_CENTER   = 1, //!< k1 and the distortion centre
     MODEL_K1K2_CENTER = 2  //!< k1, k2 and the distortion centre
 };
