@@ -1,12 +1,19 @@
 #!/usr/bin/env bash
 # Builds a minimal OpenCV 4.x from source with ld as an extra module (OPENCV_EXTRA_MODULES_PATH)
-# and its Python bindings, then checks the generated cv2.ld functions from Python.
+# and its Python bindings, with OpenCV's test framework on (BUILD_TESTS, BUILD_PERF_TESTS), runs the
+# module's accuracy tests (opencv_test_ld) and a short run of its performance tests (opencv_perf_ld),
+# then checks the generated cv2.ld functions from Python. Any failure fails the script.
 #
 #   scripts/build_opencv_contrib.sh            # work dir: build-contrib/ at the top of ld
 #   LD_CONTRIB_WORK=/tmp/x JOBS=2 scripts/build_opencv_contrib.sh
 #   OPENCV_SRC=/path/to/opencv-4.x scripts/build_opencv_contrib.sh   # an unpacked source tree
 #
 #   scripts/build_opencv_contrib.sh --print-deb-src   # only print the deb-src lines it would use
+#
+# The tests' real photographs (building.png, ...) are read from LD_TEST_DATA, by default the
+# shared/data folder beside ld's checkout when there is one; OPENCV_TEST_DATA_PATH/ld is read when
+# LD_TEST_DATA is unset (OpenCV's convention). Without either the photograph tests skip, saying so.
+# LD_CONTRIB_TEST_FILTER (a --gtest_filter) narrows opencv_test_ld.
 #
 # The source is Debian's opencv source package (the same 4.6 that libopencv-dev is built from),
 # fetched with a private apt source list so that the machine's apt configuration is left alone.
@@ -23,8 +30,9 @@
 # tree, e.g. from `apt-get source opencv` on another machine) skips the download.
 # The PyPI sdist of opencv-python is not used: its current releases are OpenCV 5.
 #
-# Only core, imgproc, imgcodecs, calib3d (and what calib3d needs: features2d, flann), python3
-# and ld are built, statically, so that the cv2 module carries everything and cannot pick up the
+# Only core, imgproc, imgcodecs, calib3d (and what calib3d needs: features2d, flann), python3,
+# ts (OpenCV's test framework, and what it needs: videoio, highgui, here with no backends) and ld
+# are built, statically, only ld's tests among OpenCV's (OPENCV_BUILD_TEST_MODULES_LIST), so that the cv2 module carries everything and cannot pick up the
 # system's OpenCV libraries at run time. It takes 30-60 minutes on 2 cores. Re-running reuses
 # the download and the build.
 set -euo pipefail
@@ -195,12 +203,13 @@ BUILD="$WORK/build"
 PREFIX="$WORK/install"
 cmake -S "$SRC" -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DCMAKE_INSTALL_PREFIX="$PREFIX" \
     -DOPENCV_EXTRA_MODULES_PATH="$ROOT/modules" \
-    -DBUILD_LIST=core,imgproc,imgcodecs,calib3d,features2d,flann,python3,ld \
+    -DBUILD_LIST=core,imgproc,imgcodecs,calib3d,features2d,flann,python3,ts,videoio,highgui,ld \
     -DBUILD_SHARED_LIBS=OFF -DENABLE_PIC=ON \
     -DBUILD_opencv_python3=ON -DBUILD_opencv_python2=OFF -DPYTHON3_EXECUTABLE="$PYTHON" \
     -DPYTHON3_NUMPY_INCLUDE_DIRS="$("$PYTHON" -c 'import numpy; print(numpy.get_include())')" \
     -DOPENCV_PYTHON3_INSTALL_PATH=python -DOPENCV_SKIP_PYTHON_LOADER=OFF \
-    -DBUILD_TESTS=OFF -DBUILD_PERF_TESTS=OFF -DBUILD_EXAMPLES=OFF -DBUILD_opencv_apps=OFF \
+    -DBUILD_TESTS=ON -DBUILD_PERF_TESTS=ON \
+    -DOPENCV_BUILD_TEST_MODULES_LIST=ld -DOPENCV_BUILD_PERF_TEST_MODULES_LIST=ld -DINSTALL_TESTS=OFF -DBUILD_EXAMPLES=OFF -DBUILD_opencv_apps=OFF \
     -DBUILD_DOCS=OFF -DBUILD_JAVA=OFF -DBUILD_opencv_java_bindings_generator=OFF \
     -DBUILD_opencv_js_bindings_generator=OFF -DBUILD_opencv_objc_bindings_generator=OFF \
     -DENABLE_PRECOMPILED_HEADERS=OFF -DCPU_DISPATCH= \
@@ -222,6 +231,35 @@ start=$(date +%s)
 cmake --build "$BUILD" -j"$JOBS" > "$WORK/build.log" 2>&1 || { grep -E "error|Error" "$WORK/build.log" | head -n 40; tail -n 20 "$WORK/build.log"; exit 1; }
 cmake --install "$BUILD" > "$WORK/install.log" 2>&1 || { tail -n 20 "$WORK/install.log"; exit 1; }
 echo "built and installed in $(( $(date +%s) - start )) s into $PREFIX"
+
+for t in opencv_test_ld opencv_perf_ld; do
+    [ -x "$BUILD/bin/$t" ] || { echo "$t was not built: see $WORK/configure.log (ts among the modules? BUILD_TESTS?)" >&2; exit 1; }
+done
+if [ -z "${LD_TEST_DATA:-}" ] && [ -z "${OPENCV_TEST_DATA_PATH:-}" ] && [ -d "$ROOT/../shared/data" ]; then
+    export LD_TEST_DATA="$(cd "$ROOT/../shared/data" && pwd)"
+fi
+echo "test data: LD_TEST_DATA=${LD_TEST_DATA:-} OPENCV_TEST_DATA_PATH=${OPENCV_TEST_DATA_PATH:-}"
+
+step "accuracy tests: opencv_test_ld (log: $WORK/test_ld.log)"
+test_args=()
+[ -n "${LD_CONTRIB_TEST_FILTER:-}" ] && test_args+=(--gtest_filter="$LD_CONTRIB_TEST_FILTER")
+if ! "$BUILD/bin/opencv_test_ld" "${test_args[@]}" > "$WORK/test_ld.log" 2>&1; then
+    grep -E "^\[  FAILED  \]|Failure|error" "$WORK/test_ld.log" | head -n 40
+    tail -n 5 "$WORK/test_ld.log"
+    echo "opencv_test_ld failed: see $WORK/test_ld.log" >&2
+    exit 1
+fi
+grep -E "^\[==========\]|^\[  PASSED  \]|^\[  SKIPPED \]" "$WORK/test_ld.log" || true
+
+step "performance tests: opencv_perf_ld, a short run (log: $WORK/perf_ld.log)"
+if ! "$BUILD/bin/opencv_perf_ld" --perf_min_samples=3 --perf_force_samples=3 --perf_time_limit=1 \
+        > "$WORK/perf_ld.log" 2>&1; then
+    grep -E "^\[  FAILED  \]|Failure|error" "$WORK/perf_ld.log" | head -n 40
+    tail -n 5 "$WORK/perf_ld.log"
+    echo "opencv_perf_ld failed: see $WORK/perf_ld.log" >&2
+    exit 1
+fi
+grep -E "^\[ PERFSTAT \]|^\[==========\]|^\[  PASSED  \]" "$WORK/perf_ld.log" | tail -n 12 || true
 
 step "Python: cv2.ld"
 PYDIR="$PREFIX/python"

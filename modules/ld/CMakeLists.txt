@@ -8,6 +8,22 @@ if(COMMAND ocv_define_module)
   set(LD_HAVE_CERES 0)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/ld_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ld_config.hpp @ONLY)
   ocv_define_module(ld opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs WRAP python)
+  # With BUILD_TESTS / BUILD_PERF_TESTS (and ts among the modules), ocv_define_module has made
+  # opencv_test_ld from test/**.cpp (the tests and the scene renderer of test/synthetic) and
+  # opencv_perf_ld from perf/**.cpp (PERF_TEST_P). Both also read the private headers of src/ and
+  # ld_config.hpp; the perf tests render their scenes with test/synthetic too. The real photographs
+  # come from $LD_TEST_DATA or $OPENCV_TEST_DATA_PATH/ld (test/test_data.hpp).
+  foreach(ld_test_target opencv_test_ld opencv_perf_ld)
+    if(TARGET ${ld_test_target})
+      ocv_target_include_directories(${ld_test_target} "${CMAKE_CURRENT_SOURCE_DIR}/src" "${CMAKE_CURRENT_SOURCE_DIR}/test"
+                                     "${CMAKE_CURRENT_SOURCE_DIR}/test/synthetic" "${CMAKE_CURRENT_BINARY_DIR}")
+      ocv_target_compile_definitions(${ld_test_target} PRIVATE LD_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+    endif()
+  endforeach()
+  if(TARGET opencv_perf_ld)
+    target_sources(opencv_perf_ld PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test/synthetic/synthetic_scene.cpp
+                                          ${CMAKE_CURRENT_SOURCE_DIR}/test/synthetic/synthetic_layout.cpp)
+  endif()
   return()
 endif()
 
@@ -92,6 +108,8 @@ if(LD_BUILD_TESTS)
   endif()
 endif()
 
-if(LD_BUILD_PERF AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/perf/CMakeLists.txt)
-  add_subdirectory(perf)
+# The benchmarks of the standalone build (Google Benchmark: bin/ld_perf, doc/performance.md); perf/
+# holds the PERF_TEST_P tests that OpenCV's build makes into opencv_perf_ld.
+if(LD_BUILD_PERF AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
 endif()

@@ -1,15 +1,12 @@
 // Bad input never crashes and never returns garbage: each case is a cv::Exception with the right
 // code and a message naming the problem, or the documented "no lines found" outcome.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
 
 #include <limits>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 //! Runs f, expects a cv::Exception with this code whose message contains `text`.
 template <typename F>
@@ -128,11 +125,10 @@ TEST(BadInput, StageFunctions)
 }
 
 } // namespace
+} // namespace opencv_test
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 // Found by the C API fuzzer: finite float pixels near FLT_MAX overflowed the gradient norm and
 // the percentile histogram was indexed with NaN.
@@ -173,3 +169,4 @@ TEST(BadInput, FarReachingFramingStaysSmallAndCorrect)
 }
 
 } // namespace
+} // namespace opencv_test

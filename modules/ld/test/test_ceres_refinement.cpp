@@ -1,8 +1,7 @@
 // Stage 3 with Ceres: the cross-check of Newton, the distortion centre and k2, the refusal of
 // folding models, and the behaviour of a build without Ceres.
-#include <gtest/gtest.h>
+#include "test_precomp.hpp"
 #include "test_data.hpp"
-#include "opencv2/ld.hpp"
 #include "synthetic_scene.hpp"
 #include <opencv2/imgcodecs.hpp>
 
@@ -11,10 +10,8 @@
 #include <functional>
 #include <random>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 #define LD_SKIP_WITHOUT_CERES()                                                                                   \
     do                                                                                                            \
@@ -596,3 +593,4 @@ TEST(CeresRefinement, WithoutCeresTheEstimateRefusesCeresOptionsUpFront)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,16 +1,13 @@
 // The uncertainty and the verdict of an estimate against a synthetic truth (issue: how far to
 // trust an estimate): the true p lies within 3 standard deviations in most scenes, and a scene
 // built to be unanswerable is flagged unreliable.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 TEST(Confidence, TrueErrorWithinThreeStandardDeviations)
 {
@@ -148,3 +145,4 @@ TEST(Confidence, ARefinementPastTheSearchedRangeIsKept)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,11 +1,8 @@
 // The model itself: p <-> k1 (Equations 5-6), point maps and their inverse, persistence.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 TEST(DivisionModel, PAndK1AreInverse)
 {
@@ -137,3 +134,4 @@ TEST(DivisionModel, FileStorageRoundTrip)
 }
 
 } // namespace
+} // namespace opencv_test

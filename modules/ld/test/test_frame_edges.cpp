@@ -1,16 +1,13 @@
 // Edges of the frame are not edges of the scene (issue: real lenses): a car camera's one-pixel
 // dark border and letterbox bars must not pull the estimate to p = 0.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "precomp.hpp"
 #include "synthetic_scene.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 Mat scene(double p, DivisionModel& truth, int seed)
 {
@@ -124,3 +121,4 @@ TEST(FrameEdges, AFlatGreyBandIsScene)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -2,15 +2,12 @@
 // hough_kernels_sse41.cpp): the same planes, hence the same peaks, bit for bit, with and
 // without a threshold, and the same second votes when a threshold proves too high. The library
 // picks one at run time; this test builds both, so a machine with SSE4.1 checks the pair.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
 #include "hough_accumulator.hpp"
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 namespace hough = cv::ld::detail;  // not cv::detail
 
 struct Edges
@@ -97,3 +94,4 @@ TEST(HoughKernels, Sse41VotesAreTheBaselineVotesBitForBit)
 }
 
 } // namespace
+} // namespace opencv_test

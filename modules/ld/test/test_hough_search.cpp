@@ -1,16 +1,13 @@
 // The coarse-to-fine search of p (EstimationParams::fastSearch) against its oracle, the exhaustive
 // search of Algorithm 1: the same p0, the same lines, the same estimate. And the voting shortcuts
 // (thresholded votes, reused accumulators) against a vote from scratch: the same scores bit for bit.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "improved_hough.hpp"  // houghScoreAtP, the reference
 #include "test_scene_case.hpp"
 #include "test_data.hpp"
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 using SearchCase = ld_test::SceneCase;
 
@@ -214,3 +211,4 @@ TEST(HoughVoting, ThresholdedVotesEqualVotesFromScratch)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,6 +1,5 @@
 // Joint estimation over several images of one camera: lines from all of them, one model.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
 
 #include <algorithm>
@@ -8,10 +7,8 @@
 #include <functional>
 #include <limits>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 /** A facade seen through a lens of parameter @p p, of which only the rectangle @p keep is
 visible: the rest is a flat sky of the scene's median grey. Rendered without noise, so the sky
@@ -237,3 +234,4 @@ TEST(JointEstimation, UniformImagesAmongGoodOnesAreHarmless)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,8 +1,5 @@
-// GoogleTest entry point of the module's tests (opencv_contrib layout: test/test_main.cpp).
-#include <gtest/gtest.h>
+// The entry point of the module's tests (opencv_contrib layout: test/test_main.cpp): OpenCV's test
+// main inside OpenCV, GoogleTest's standalone (test_precomp.hpp).
+#include "test_precomp.hpp"
 
-int main(int argc, char** argv)
-{
-    ::testing::InitGoogleTest(&argc, argv);
-    return RUN_ALL_TESTS();
-}
+CV_TEST_MAIN("ld")

@@ -1,15 +1,12 @@
 // rescaleDivisionModel: a model carried to a resized image (same aspect ratio) corrects it exactly
 // as the original corrects the original; another aspect ratio is refused.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 //! cv::resize's map of pixel-centre coordinates: pixel i covers [i - 0.5, i + 0.5].
 Point2d resized(Point2d x, double sx, double sy) { return Point2d(sx * (x.x + 0.5) - 0.5, sy * (x.y + 0.5) - 0.5); }
@@ -119,3 +116,4 @@ TEST(ModelScaling, ResizedPhotoIsCorrectedAsTheOriginal)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,8 +1,7 @@
 // Export of a division model to OpenCV's rational and fisheye camera models: OpenCV's own
 // functions, fed the exported K and D, must reproduce ld's correction, and the errors the export
 // reports must be the ones a user would measure.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -13,10 +12,8 @@
 #include <string>
 #include <vector>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 const Size kSizes[] = { Size(640, 480), Size(1280, 720) };
 const std::vector<double> kBarrelP = { 0.1, 0.3, 0.6, 1.0 };
@@ -500,3 +497,4 @@ TEST(OpenCVExport, IdentityModelExportsAsNoDistortion)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,18 +1,15 @@
 // The table of estimation parameters (src/params_table.hpp) and what is generated from it: the
 // defaults, paramInfo(), validateParams(), and EstimationParams' cv::FileStorage support.
-#include <gtest/gtest.h>
+#include "test_precomp.hpp"
 
-#include <opencv2/ld.hpp>
 
 #include <cmath>
 #include <cstring>
 #include <set>
 #include <string>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 TEST(Params, DefaultsAreThePapers)
 {
@@ -247,3 +244,4 @@ TEST(Params, FileStorageRefusesBadValuesNamingThem)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,13 +1,10 @@
 // Regressions on real photographs from $LD_TEST_DATA (skipped, saying so, when it is not set).
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 
 #include "test_data.hpp"
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 using ld_test::loadTestImage;
 
@@ -61,3 +58,4 @@ TEST(RealImages, BuildingInEveryLayout)
 }
 
 } // namespace
+} // namespace opencv_test

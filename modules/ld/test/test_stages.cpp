@@ -1,7 +1,6 @@
 // Each stage of the method on its own: edges (§2), the improved Hough (§3), Newton (§4), the
 // inverse table of the undistortion (§5).
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "improved_hough.hpp"        // houghScoreAtP, the reference
 #include "radial_inverse_table.hpp"
 
@@ -9,10 +8,8 @@
 
 #include <map>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 //! An anti-aliased straight step edge through the image centre with normal angle `theta`.
 Mat renderStepEdge(Size size, double theta)
@@ -265,3 +262,4 @@ TEST(Undistortion, InverseTableMatchesEquation13)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,13 +1,10 @@
 // The whole estimate on synthetic photographs with a known distortion: the recovered p must be
 // within 0.01 of the truth at the paper's default parameters.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "test_scene_case.hpp"
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 using RecoveryCase = ld_test::SceneCase;
 
@@ -48,3 +45,4 @@ INSTANTIATE_TEST_SUITE_P(Scenes, SyntheticRecovery,
                                            RecoveryCase{ SCENE_FACADE, Size(1920, 1080), 0.83, 3.0, 90, true }));
 
 } // namespace
+} // namespace opencv_test

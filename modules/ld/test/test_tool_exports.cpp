@@ -3,8 +3,7 @@
 // through the tool's own formula, written here from the tool's documentation (not through the
 // export's sourcePoint), and must reproduce the division model within the error it reports, and
 // that error within a stated bound.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "opencv2/ld/tool_exports.hpp"
 
 #include <opencv2/calib3d.hpp>
@@ -17,10 +16,8 @@
 #include <regex>
 #include <string>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 const Size kSizes[] = { Size(1072, 712), Size(640, 480) };
 const double kP[] = { 0.3, 1.0, 2.0 };
@@ -385,3 +382,4 @@ TEST(ToolExports, BadInput)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,13 +1,10 @@
 // Stage 4 as a user frames it: types, framing, maps reused with cv::remap.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 TEST(UndistortDivision, KeepsTypeAndSizeForEveryChannelCountAndDepth)
 {
@@ -140,3 +137,4 @@ TEST(UndistortDivision, RefusesModelsThatFoldTheImage)
 }
 
 } // namespace
+} // namespace opencv_test

@@ -1,6 +1,6 @@
-# Benchmarks of ld (Google Benchmark): every perf/*.cpp goes into one program, bin/ld_perf.
+# Benchmarks of ld (Google Benchmark): every bench/*.cpp goes into one program, bin/ld_perf.
 # The files register benchmarks only (no main()): the program links benchmark::benchmark_main.
-# perf/run_benchmarks.sh runs it and writes the Markdown tables of doc/performance.md.
+# bench/run_benchmarks.sh runs it and writes the Markdown tables of doc/performance.md.
 # The default search of p against the exhaustive one on 300 or 400 rendered scenes (the
 # validation doc/performance.md quotes); needs no Google Benchmark.
 add_executable(ld_validate_search ${CMAKE_CURRENT_SOURCE_DIR}/tools/ld_validate_search.cpp)

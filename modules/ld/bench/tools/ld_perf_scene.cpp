@@ -17,7 +17,7 @@ int main(int argc, char** argv)
         std::fprintf(stderr, "usage: ld_perf_scene WIDTHxHEIGHT OUT.png|OUT.pgm\n");
         return 2;
     }
-    // The parameters of ld_perf::scene (perf/perf_common.cpp).
+    // The parameters of ld_perf::scene (bench/perf_common.cpp).
     const cv::ld::SyntheticSceneParams sp(cv::ld::SCENE_FACADE, cv::Size(w, h), 1.23, 2.0, 7);
     cv::ld::DivisionModel truth;
     try

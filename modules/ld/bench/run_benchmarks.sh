@@ -3,7 +3,7 @@
 # the growth with image size, every benchmark's median, spread and pixels per second, and the
 # peak memory of ld_correct measured with /usr/bin/time -v.
 #
-#   modules/ld/perf/run_benchmarks.sh [BUILD_DIR] [OUTPUT.md]
+#   modules/ld/bench/run_benchmarks.sh [BUILD_DIR] [OUTPUT.md]
 #
 # BUILD_DIR defaults to build (a Release build with ld_perf, ld_perf_scene and ld_correct);
 # OUTPUT.md to stdout. Environment:
