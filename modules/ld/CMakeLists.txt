@@ -13,6 +13,13 @@ if(COMMAND ocv_define_module)
   # opencv_perf_ld from perf/**.cpp (PERF_TEST_P). Both also read the private headers of src/ and
   # ld_config.hpp; the perf tests render their scenes with test/synthetic too. The real photographs
   # come from $LD_TEST_DATA or $OPENCV_TEST_DATA_PATH/ld (test/test_data.hpp).
+  # ld is C++17 (if constexpr, aggregates with default member initializers), as its standalone
+  # build; OpenCV 4.x compiles its modules as C++11 unless CMAKE_CXX_STANDARD says otherwise.
+  foreach(ld_target opencv_ld opencv_test_ld opencv_perf_ld)
+    if(TARGET ${ld_target})
+      set_target_properties(${ld_target} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+    endif()
+  endforeach()
   foreach(ld_test_target opencv_test_ld opencv_perf_ld)
     if(TARGET ${ld_test_target})
       ocv_target_include_directories(${ld_test_target} "${CMAKE_CURRENT_SOURCE_DIR}/src" "${CMAKE_CURRENT_SOURCE_DIR}/test"
