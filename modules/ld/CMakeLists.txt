@@ -7,6 +7,11 @@ if(COMMAND ocv_define_module)
   # header, and ocv_define_module puts this binary dir on their include path.
   set(LD_HAVE_CERES 0)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/ld_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ld_config.hpp @ONLY)
+  # The Hough kernels also for SSE4.1, chosen at run time, as in the standalone build.
+  if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hough_kernels_sse41.cpp
+                                PROPERTIES COMPILE_DEFINITIONS LD_WITH_SSE41_KERNELS=1)
+  endif()
   ocv_define_module(ld opencv_core opencv_imgproc opencv_calib3d opencv_imgcodecs WRAP python)
   # With BUILD_TESTS / BUILD_PERF_TESTS (and ts among the modules), ocv_define_module has made
   # opencv_test_ld from test/**.cpp (the tests and the scene renderer of test/synthetic) and

@@ -109,8 +109,8 @@ TEST(ModelScaling, ResizedPhotoIsCorrectedAsTheOriginal)
     undistortDivision(half, fixedHalf, rescaleDivisionModel(m, full.size(), half.size()));
     // the unscaled model on the small image: the wrong correction the rescale avoids
     undistortDivision(half, wrongHalf, m);
-    const double good = norm(fixedHalf, expected, NORM_L1) / (double)expected.total();
-    const double bad = norm(wrongHalf, expected, NORM_L1) / (double)expected.total();
+    const double good = cv::norm(fixedHalf, expected, NORM_L1) / (double)expected.total();
+    const double bad = cv::norm(wrongHalf, expected, NORM_L1) / (double)expected.total();
     EXPECT_LT(good, 3.0) << "mean |difference| in grey levels";
     EXPECT_GT(bad, 4 * good);
 }

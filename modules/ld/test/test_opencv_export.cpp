@@ -278,7 +278,7 @@ TEST(OpenCVExport, UndistortReproducesLdsDefaultFraming)
             // The comparison can fail: the identity camera model is far from ld's image.
             Mat identity;
             undistort(img, identity, e.cameraMatrix, Mat::zeros(1, 8, CV_64F));
-            EXPECT_GT(norm(identity, viaLd, NORM_INF), 10.0);
+            EXPECT_GT(cv::norm(identity, viaLd, NORM_INF), 10.0);
         }
     }
 }
@@ -373,7 +373,7 @@ void expectSameExport(const OpenCVCameraExport& a, const OpenCVCameraExport& b)
         EXPECT_EQ(a.cameraMatrix.val[i], b.cameraMatrix.val[i]) << "K[" << i << "]";
     ASSERT_EQ(a.distCoeffs.size(), b.distCoeffs.size());
     ASSERT_EQ(a.distCoeffs.type(), b.distCoeffs.type());
-    EXPECT_EQ(norm(a.distCoeffs, b.distCoeffs, NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(a.distCoeffs, b.distCoeffs, NORM_INF), 0.0);
     EXPECT_EQ(a.fitRadius, b.fitRadius);
     EXPECT_EQ(a.maxError, b.maxError);
     EXPECT_EQ(a.rmsError, b.rmsError);
@@ -407,8 +407,8 @@ TEST(OpenCVExport, FileStorageRoundTrip)
             Mat K, D;
             in["camera"]["camera_matrix"] >> K;
             in["camera"]["distortion_coefficients"] >> D;
-            EXPECT_EQ(norm(K, Mat(e.cameraMatrix), NORM_INF), 0.0);
-            EXPECT_EQ(norm(D, e.distCoeffs, NORM_INF), 0.0);
+            EXPECT_EQ(cv::norm(K, Mat(e.cameraMatrix), NORM_INF), 0.0);
+            EXPECT_EQ(cv::norm(D, e.distCoeffs, NORM_INF), 0.0);
         }
 }
 
@@ -490,7 +490,7 @@ TEST(OpenCVExport, IdentityModelExportsAsNoDistortion)
     const DivisionModel model(0.0, imageCenter(size));
     const OpenCVCameraExport r = exportRationalModel(model, size);
     const OpenCVCameraExport f = exportFisheyeModel(model, size);
-    EXPECT_LE(norm(r.distCoeffs, NORM_INF), 1e-9);
+    EXPECT_LE(cv::norm(r.distCoeffs, NORM_INF), 1e-9);
     EXPECT_LE(r.maxError, 1e-4);
     EXPECT_LE(f.maxError, 1e-4);
     EXPECT_LE(r.undistortPointsIterations, 1);

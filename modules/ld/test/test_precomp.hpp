@@ -9,6 +9,40 @@
 
 #ifdef __OPENCV_TESTS   // set by OpenCV's build for opencv_test_<module>
 #include "opencv2/ts.hpp"
+
+#include <sstream>
+
+// OpenCV 4.6 bundles a GoogleTest older than the tests' (1.10 names, GTEST_SKIP). Its EXPECT_EQ
+// looks for a null literal in sizeof(), where a lambda may not stand before C++20; the tests
+// compare no null literal, and GoogleTest has this definition for compilers without the test.
+#undef GTEST_IS_NULL_LITERAL_
+#define GTEST_IS_NULL_LITERAL_(x) false
+#ifndef INSTANTIATE_TEST_SUITE_P
+#define INSTANTIATE_TEST_SUITE_P INSTANTIATE_TEST_CASE_P
+#endif
+#ifndef GTEST_SKIP
+namespace opencv_test {
+namespace ld_skip {
+//! The message of `GTEST_SKIP() << ...`.
+struct Message
+{
+    std::ostringstream text;
+    template <typename T>
+    Message& operator<<(const T& v)
+    {
+        text << v;
+        return *this;
+    }
+};
+//! Ends the test as OpenCV's tests skip: a SkipTestException with the message.
+struct Skip
+{
+    [[noreturn]] void operator=(const Message& m) const { throw cvtest::SkipTestException(m.text.str()); }
+};
+} // namespace ld_skip
+} // namespace opencv_test
+#define GTEST_SKIP() return ::opencv_test::ld_skip::Skip() = ::opencv_test::ld_skip::Message()
+#endif
 #else
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iostream>
 #include <regex>
 #include <string>
 
@@ -290,6 +291,11 @@ TEST(ToolExports, STMapFollowsNukesConventionAndItsFiles)
     for (const char* ext : { "png", "tif", "exr" })
     {
         const std::string path = dir + "stmap." + ext;
+        if (!haveImageWriter(path))
+        {   // an OpenCV built without that codec (the contrib build of scripts/ has PNG and JPEG)
+            std::cout << "  this OpenCV writes no ." << ext << ": not checked" << std::endl;
+            continue;
+        }
         const double quant = writeSTMap(path, st, size);
         const Mat back = imread(path, IMREAD_UNCHANGED);
         ASSERT_FALSE(back.empty()) << path;
@@ -358,15 +364,15 @@ TEST(ToolExports, OpenCVNewCameraMatrixReproducesAlphaFraming)
         read(in["camera"], back);
         EXPECT_EQ(back.model, e.model);
         EXPECT_EQ(back.imageSize, e.imageSize);
-        EXPECT_LT(norm(Mat(back.cameraMatrix), Mat(e.cameraMatrix)), 1e-9);
-        EXPECT_LT(norm(back.distCoeffs, e.distCoeffs), 1e-12);
+        EXPECT_LT(cv::norm(Mat(back.cameraMatrix), Mat(e.cameraMatrix)), 1e-9);
+        EXPECT_LT(cv::norm(back.distCoeffs, e.distCoeffs), 1e-12);
         EXPECT_DOUBLE_EQ(back.maxError, e.maxError);
         EXPECT_EQ(back.undistortPointsIterations, e.undistortPointsIterations);
         Mat K0, K1;
         in["camera"]["new_camera_matrix_alpha_0"] >> K0;
         in["camera"]["new_camera_matrix_alpha_1"] >> K1;
-        EXPECT_LT(norm(K0, Mat(opencvNewCameraMatrix(e, model, 0.0))), 1e-9);
-        EXPECT_LT(norm(K1, Mat(opencvNewCameraMatrix(e, model, 1.0))), 1e-9);
+        EXPECT_LT(cv::norm(K0, Mat(opencvNewCameraMatrix(e, model, 0.0))), 1e-9);
+        EXPECT_LT(cv::norm(K1, Mat(opencvNewCameraMatrix(e, model, 1.0))), 1e-9);
     }
 }
 
