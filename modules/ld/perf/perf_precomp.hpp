@@ -16,14 +16,8 @@ using namespace cv::ld;
 //! (p = 1.23, off the Hough grid), 8-bit grey with mild noise.
 inline Mat perfScene(Size size)
 {
-    SyntheticSceneParams sp;
-    sp.kind = SCENE_FACADE;
-    sp.size = size;
-    sp.p = 1.23;
-    sp.noiseSigma = 2.0;
-    sp.seed = 7;
     DivisionModel truth;
-    return renderDistortedScene(sp, truth);
+    return renderDistortedScene(SyntheticSceneParams(SCENE_FACADE, size, 1.23, 2.0, 7), truth);
 }
 
 } // namespace opencv_test
