@@ -7,6 +7,10 @@ if(COMMAND ocv_define_module)
   # header, and ocv_define_module puts this binary dir on their include path.
   set(LD_HAVE_CERES 0)
   configure_file(${CMAKE_CURRENT_SOURCE_DIR}/src/ld_config.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/ld_config.hpp @ONLY)
+  # test/synthetic's programs (make_*.cpp, each with its own main()) stay out of opencv_test_ld,
+  # which ocv_define_module makes from every test/**.cpp.
+  file(GLOB ld_synthetic_programs ${CMAKE_CURRENT_SOURCE_DIR}/test/synthetic/make_*.cpp)
+  set_source_files_properties(${ld_synthetic_programs} PROPERTIES HEADER_FILE_ONLY ON)
   # The Hough kernels also for SSE4.1, chosen at run time, as in the standalone build.
   if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64|i.86)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
     set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/hough_kernels_sse41.cpp

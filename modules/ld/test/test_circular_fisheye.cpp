@@ -3,18 +3,15 @@
 // kappa, and frames the correction to a field of view. The lens of these tests is an equidistant
 // fisheye (renderFisheyeRoom), not a division model, so they judge as on a real lens: the
 // chessboard's rows straightened, the image circle where the renderer put it.
-#include <gtest/gtest.h>
-#include "opencv2/ld.hpp"
+#include "test_precomp.hpp"
 #include "precomp.hpp"
 #include "fisheye_room.hpp"
 #include "synthetic_scene.hpp"
 
 #include <opencv2/imgproc.hpp>
 
+namespace opencv_test {
 namespace {
-
-using namespace cv;
-using namespace cv::ld;
 
 /** RMS distance of the chessboard's rows and columns to their total-least-squares lines, after
 @p model, in the photo's scale: each line's residuals times its length in the photo over its
@@ -33,7 +30,7 @@ double patternStraightness(const FisheyeRoomPhoto& photo, const DivisionModel* m
                 raw.push_back(Point2f(q));
                 line.push_back(Point2f(model ? model->undistortPoint(q) : q));
             }
-            const double scale = norm(raw.back() - raw.front()) / norm(line.back() - line.front());
+            const double scale = cv::norm(raw.back() - raw.front()) / cv::norm(line.back() - line.front());
             Vec4f fit;
             fitLine(line, fit, DIST_L2, 0, 0.01, 0.01);
             for (const Point2f& q : line)
@@ -71,7 +68,7 @@ TEST(CircularFisheye, AnOffCentreCircleOnAGreySurroundIsFound)
     fp.seed = 5;
     const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
     const double circle = 0.6 * maxRadius(fp.size, imageCenter(fp.size));
-    const double inside = circle - norm(fp.principalOffset);
+    const double inside = circle - cv::norm(fp.principalOffset);
     EXPECT_NEAR(ld::detail::imageCircleRadius(photo.image, 2.0), inside, 0.015 * circle);
 }
 
@@ -125,7 +122,7 @@ TEST(CircularFisheye, EstimateInTheDiscReportsKappaAndNoP)
     // Every line lies in the disc, and the chessboard comes out straight.
     for (const DetectedLine& l : r.lines)
         for (const Point2f& q : l.points)
-            ASSERT_LT(norm(Point2d(q) - imageCenter(fp.size)), r.searchRadius);
+            ASSERT_LT(cv::norm(Point2d(q) - imageCenter(fp.size)), r.searchRadius);
     const double raw = patternStraightness(photo, nullptr), corrected = patternStraightness(photo, &m);
     EXPECT_LT(corrected, 0.15 * raw) << "pattern: " << raw << " px raw, " << corrected << " px corrected";
 }
@@ -155,12 +152,12 @@ TEST(CircularFisheye, FramedToAFieldOfView)
         // The corrected radius f tan(fov / 2) lands on the output's half diagonal.
         const double shown = f * std::tan(fov / 2 * CV_PI / 180);
         const Vec3d corner = H * Vec3d(m.center.x + shown * 0.8, m.center.y + shown * 0.6, 1);
-        EXPECT_NEAR(norm(Point2d(corner[0], corner[1]) - imageCenter(size)), rMax, 1e-6) << fov;
+        EXPECT_NEAR(cv::norm(Point2d(corner[0], corner[1]) - imageCenter(size)), rMax, 1e-6) << fov;
     }
     // The default framing of such a model is the default field of view, whatever alpha.
     const Matx33d byDefault = getUndistortedFramingFov(m, size, kDefaultFovDeg);
     for (double alpha : { -1.0, 0.0, 1.0 })
-        EXPECT_LT(norm(getUndistortedFraming(m, size, alpha) - byDefault), 1e-12);
+        EXPECT_LT(cv::norm(getUndistortedFraming(m, size, alpha) - byDefault), 1e-12);
     // The maps: every output pixel's source corrects back to that pixel, and sources stay inside
     // the singular circle.
     Mat mapX, mapY;
@@ -169,7 +166,7 @@ TEST(CircularFisheye, FramedToAFieldOfView)
         for (int x = 0; x < size.width; x += 41)
         {
             const Point2d src(mapX.at<float>(y, x), mapY.at<float>(y, x));
-            ASSERT_LT(norm(src - m.center), horizon);
+            ASSERT_LT(cv::norm(src - m.center), horizon);
             const Vec3d back = byDefault * Vec3d(m.undistortPoint(src).x, m.undistortPoint(src).y, 1);
             EXPECT_NEAR(back[0], x, 0.05);
             EXPECT_NEAR(back[1], y, 0.05);
@@ -202,10 +199,6 @@ TEST(CircularFisheye, FieldOfViewErrorsSayWhatIsWrong)
     }
 }
 
-} // namespace
-
-namespace {
-
 TEST(CircularFisheye, ExportsSayWhyTheyCannotRepresentIt)
 {
     const Size size(1000, 750);
@@ -226,3 +219,4 @@ TEST(CircularFisheye, ExportsSayWhyTheyCannotRepresentIt)
 }
 
 } // namespace
+} // namespace opencv_test
