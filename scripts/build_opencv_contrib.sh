@@ -249,7 +249,7 @@ if ! "$BUILD/bin/opencv_test_ld" "${test_args[@]}" > "$WORK/test_ld.log" 2>&1; t
     echo "opencv_test_ld failed: see $WORK/test_ld.log" >&2
     exit 1
 fi
-grep -E "^\[==========\]|^\[  PASSED  \]|^\[  SKIPPED \]" "$WORK/test_ld.log" || true
+grep -E "^\[==========\]|^\[  PASSED  \]|^\[ SKIPSTAT \]" "$WORK/test_ld.log" || true
 
 step "performance tests: opencv_perf_ld, a short run (log: $WORK/perf_ld.log)"
 if ! "$BUILD/bin/opencv_perf_ld" --perf_min_samples=3 --perf_force_samples=3 --perf_time_limit=1 \
@@ -259,7 +259,7 @@ if ! "$BUILD/bin/opencv_perf_ld" --perf_min_samples=3 --perf_force_samples=3 --p
     echo "opencv_perf_ld failed: see $WORK/perf_ld.log" >&2
     exit 1
 fi
-grep -E "^\[ PERFSTAT \]|^\[==========\]|^\[  PASSED  \]" "$WORK/perf_ld.log" | tail -n 12 || true
+grep -E "^\[       OK \]|^\[==========\]|^\[  PASSED  \]" "$WORK/perf_ld.log" || true
 
 step "Python: cv2.ld"
 PYDIR="$PREFIX/python"
