@@ -240,26 +240,28 @@ if [ -z "${LD_TEST_DATA:-}" ] && [ -z "${OPENCV_TEST_DATA_PATH:-}" ] && [ -d "$R
 fi
 echo "test data: LD_TEST_DATA=${LD_TEST_DATA:-} OPENCV_TEST_DATA_PATH=${OPENCV_TEST_DATA_PATH:-}"
 
+# Runs the test program $1 of the build with the arguments after $3, its output in $WORK/$2; on a
+# failure shows what failed and stops the script, else shows the lines that match $3.
+run_tests() {
+    local program="$1" log="$WORK/$2" summary="$3"
+    shift 3
+    if ! "$BUILD/bin/$program" "$@" > "$log" 2>&1; then
+        grep -E "^\[  FAILED  \]|Failure|error" "$log" | head -n 40
+        tail -n 5 "$log"
+        echo "$program failed: see $log" >&2
+        exit 1
+    fi
+    grep -E "$summary" "$log" || true
+}
+
 step "accuracy tests: opencv_test_ld (log: $WORK/test_ld.log)"
 test_args=()
 [ -n "${LD_CONTRIB_TEST_FILTER:-}" ] && test_args+=(--gtest_filter="$LD_CONTRIB_TEST_FILTER")
-if ! "$BUILD/bin/opencv_test_ld" "${test_args[@]}" > "$WORK/test_ld.log" 2>&1; then
-    grep -E "^\[  FAILED  \]|Failure|error" "$WORK/test_ld.log" | head -n 40
-    tail -n 5 "$WORK/test_ld.log"
-    echo "opencv_test_ld failed: see $WORK/test_ld.log" >&2
-    exit 1
-fi
-grep -E "^\[==========\]|^\[  PASSED  \]|^\[ SKIPSTAT \]" "$WORK/test_ld.log" || true
+run_tests opencv_test_ld test_ld.log "^\[==========\]|^\[  PASSED  \]|^\[ SKIPSTAT \]" ${test_args[@]+"${test_args[@]}"}
 
 step "performance tests: opencv_perf_ld, a short run (log: $WORK/perf_ld.log)"
-if ! "$BUILD/bin/opencv_perf_ld" --perf_min_samples=3 --perf_force_samples=3 --perf_time_limit=1 \
-        > "$WORK/perf_ld.log" 2>&1; then
-    grep -E "^\[  FAILED  \]|Failure|error" "$WORK/perf_ld.log" | head -n 40
-    tail -n 5 "$WORK/perf_ld.log"
-    echo "opencv_perf_ld failed: see $WORK/perf_ld.log" >&2
-    exit 1
-fi
-grep -E "^\[       OK \]|^\[==========\]|^\[  PASSED  \]" "$WORK/perf_ld.log" || true
+run_tests opencv_perf_ld perf_ld.log "^\[       OK \]|^\[==========\]|^\[  PASSED  \]" \
+    --perf_min_samples=3 --perf_force_samples=3 --perf_time_limit=1
 
 step "Python: cv2.ld"
 PYDIR="$PREFIX/python"
