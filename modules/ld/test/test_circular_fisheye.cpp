@@ -104,7 +104,7 @@ TEST(CircularFisheye, EstimateInTheDiscReportsKappaAndNoP)
     if (haveCeresRefinement())
     {
         EXPECT_EQ(r.fittedModel, MODEL_K1K2_CENTER);
-        EXPECT_LT(norm(m.center - imageCenter(fp.size)), 0.05 * rMax);
+        EXPECT_LT(cv::norm(m.center - imageCenter(fp.size)), 0.05 * rMax);
     }
     EXPECT_DOUBLE_EQ(r.rMax, maxRadius(fp.size, m.center));
     // The equidistant lens of 95 degrees puts its horizon (90 degrees) at 90/95 of the image circle:
