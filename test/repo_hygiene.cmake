@@ -14,6 +14,12 @@ add_test(NAME hygiene_no_urls COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST
 add_test(NAME hygiene_no_urls_self_test COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/check_no_urls.py --self-test)
 set_tests_properties(hygiene_no_urls hygiene_no_urls_self_test PROPERTIES LABELS hygiene TIMEOUT 60)
 
+# - hygiene_opencv_test_style: the module's test files as opencv_test_ld and opencv_perf_ld need
+#   them (test/check_opencv_test_style.py), which only the contrib build compiles.
+add_test(NAME hygiene_opencv_test_style
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/check_opencv_test_style.py ${PROJECT_SOURCE_DIR}/modules/ld)
+set_tests_properties(hygiene_opencv_test_style PROPERTIES LABELS hygiene TIMEOUT 60)
+
 foreach(case one_line deb822 mixed empty no_match)
   add_test(NAME contrib_apt_sources_${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/check_contrib_apt_sources.py
