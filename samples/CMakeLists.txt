@@ -1,6 +1,15 @@
 # Sample programs. ld_correct is the main one (its contract is in DESIGN.md).
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
-add_executable(ld_correct ld_correct.cpp cli_options.cpp cli_options.hpp cli_output.cpp cli_output.hpp)
+# ld_correct.cpp is main(); the cli_*.cpp files hold one step each (README, Layout).
+add_executable(ld_correct ld_correct.cpp
+  cli_correct_options.cpp cli_correct_options.hpp cli_correct_usage.cpp
+  cli_options.cpp cli_options.hpp cli_paths.cpp cli_paths.hpp
+  cli_batch_plan.cpp cli_batch_plan.hpp cli_image_writer.cpp cli_image_writer.hpp
+  cli_input_result.hpp cli_process_image.cpp cli_process_image.hpp
+  cli_batch_run.cpp cli_batch_run.hpp cli_joint_estimate.cpp cli_joint_estimate.hpp
+  cli_camera_cache.cpp cli_camera_cache.hpp cli_model_export.cpp cli_model_export.hpp
+  cli_report.hpp cli_report_json.cpp cli_report_summary.cpp
+  cli_output.cpp cli_output.hpp cli_demo.cpp cli_demo.hpp)
 target_link_libraries(ld_correct PRIVATE ld ld_synthetic opencv_imgcodecs)  # ld_synthetic: --demo
 install(TARGETS ld_correct RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
