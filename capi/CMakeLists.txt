@@ -14,7 +14,9 @@ if(PROJECT_VERSION AND NOT LD_C_VERSION VERSION_EQUAL PROJECT_VERSION)
                          "update LD_VERSION_* in ld.h (and read its ABI rules first)")
 endif()
 
-add_library(ld_c_objects OBJECT src/ld_c.cpp src/ld_c_io.cpp src/ld_c_internal.hpp src/ld_c_param_field.hpp include/ld/ld.h)
+add_library(ld_c_objects OBJECT
+  src/ld_c.cpp src/ld_c_params.cpp src/ld_c_estimate.cpp src/ld_c_undistort.cpp src/ld_c_points.cpp src/ld_c_io.cpp
+  src/ld_c_internal.hpp src/ld_c_param_field.hpp include/ld/ld.h)
 target_include_directories(ld_c_objects PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # ld_private_headers: the core's table of parameters (params_table.hpp).

@@ -1,7 +1,7 @@
 // The C API's joint estimates, model files and OpenCV camera models (the last section of ld.h).
-// Every entry point runs inside ld_c.cpp's guard (ld_c_internal.hpp), so the rules of the rest of
-// the API hold here too: no exception crosses, outputs cleared on failure, the message names the
-// argument at fault.
+// Every entry point runs inside the boundary's guard (ld_c_internal.hpp), so the rules of the rest
+// of the API hold here too: no exception crosses, outputs cleared on failure, the message names
+// the argument at fault.
 #include "ld_c_internal.hpp"
 
 #include <opencv2/core.hpp>
@@ -37,16 +37,6 @@ struct ld_joint_result
 };
 
 namespace {
-
-// ABI rule 2 for the structs of this section (each still at its first layout).
-template <class T>
-void checkStructSize(const T* s, const char* name)
-{
-    lci::requireNonNull(s, name);
-    if (s->struct_size != sizeof(T))
-        lci::fail(LD_ERROR_STRUCT_SIZE, "%s->struct_size is %zu; this library (%d.%d.%d) takes %zu", name,
-                  s->struct_size, LD_VERSION_MAJOR, LD_VERSION_MINOR, LD_VERSION_PATCH, sizeof(T));
-}
 
 bool endsWith(const std::string& s, const char* suffix)
 {
@@ -155,7 +145,7 @@ LD_API ld_status ld_estimate_joint(const ld_image* const* images, size_t count, 
 {
     if (result)
         *result = nullptr;
-    return lci::guarded("ld_estimate_joint", [&] {
+    return lci::guard("ld_estimate_joint", [&] {
         if (model)
             lci::prepareOutput(model, "model");
         if (report)
@@ -208,7 +198,7 @@ LD_API void ld_joint_result_destroy(ld_joint_result* result) { delete result; }
 
 LD_API ld_status ld_joint_result_joint(const ld_joint_result* result, const ld_result** joint)
 {
-    return lci::guarded("ld_joint_result_joint", [&] {
+    return lci::guard("ld_joint_result_joint", [&] {
         lci::requireNonNull(joint, "joint");
         *joint = nullptr;
         lci::requireNonNull(result, "result");
@@ -218,7 +208,7 @@ LD_API ld_status ld_joint_result_joint(const ld_joint_result* result, const ld_r
 
 LD_API ld_status ld_joint_result_image_count(const ld_joint_result* result, size_t* count)
 {
-    return lci::guarded("ld_joint_result_image_count", [&] {
+    return lci::guard("ld_joint_result_image_count", [&] {
         lci::requireNonNull(count, "count");
         *count = 0;
         lci::requireNonNull(result, "result");
@@ -228,7 +218,7 @@ LD_API ld_status ld_joint_result_image_count(const ld_joint_result* result, size
 
 LD_API ld_status ld_joint_result_image(const ld_joint_result* result, size_t index, const ld_result** image)
 {
-    return lci::guarded("ld_joint_result_image", [&] {
+    return lci::guard("ld_joint_result_image", [&] {
         lci::requireNonNull(image, "image");
         *image = nullptr;
         lci::requireNonNull(result, "result");
@@ -241,7 +231,7 @@ LD_API ld_status ld_joint_result_image(const ld_joint_result* result, size_t ind
 
 LD_API ld_status ld_joint_result_line_image(const ld_joint_result* result, size_t line_index, size_t* image)
 {
-    return lci::guarded("ld_joint_result_line_image", [&] {
+    return lci::guard("ld_joint_result_line_image", [&] {
         lci::requireNonNull(image, "image");
         *image = 0;
         lci::requireNonNull(result, "result");
@@ -254,7 +244,7 @@ LD_API ld_status ld_joint_result_line_image(const ld_joint_result* result, size_
 
 LD_API ld_status ld_model_save(const ld_model* model, int width, int height, const char* path)
 {
-    return lci::guarded("ld_model_save", [&] {
+    return lci::guard("ld_model_save", [&] {
         const cv::ld::DivisionModel m = lci::readModel(model, "model");
         checkSize(width, height);
         cv::FileStorage fs = openForWriting(path);
@@ -275,7 +265,7 @@ LD_API ld_status ld_model_load(const char* path, ld_model* model, int* width, in
         *width = 0;
     if (height)
         *height = 0;
-    return lci::guarded("ld_model_load", [&] {
+    return lci::guard("ld_model_load", [&] {
         lci::prepareOutput(model, "model");
         lci::requireNonNull(path, "path");
         checkOpens(path, "rb", "reading");
@@ -326,8 +316,8 @@ LD_API ld_status ld_model_load(const char* path, ld_model* model, int* width, in
 
 LD_API ld_status ld_export_opencv(const ld_model* model, int width, int height, int kind, ld_opencv_camera* camera)
 {
-    return lci::guarded("ld_export_opencv", [&] {
-        checkStructSize(camera, "camera");
+    return lci::guard("ld_export_opencv", [&] {
+        lci::checkStructSize(camera, "camera"); // still at its first layout
         {
             ld_opencv_camera zero;
             std::memset(&zero, 0, sizeof zero);
@@ -347,7 +337,7 @@ LD_API ld_status ld_export_opencv(const ld_model* model, int width, int height, 
 
 LD_API ld_status ld_export_opencv_save(const ld_model* model, int width, int height, const char* path)
 {
-    return lci::guarded("ld_export_opencv_save", [&] {
+    return lci::guard("ld_export_opencv_save", [&] {
         const cv::ld::DivisionModel m = lci::readModel(model, "model");
         lci::checkImageDims(width, height, "width", "height");
         checkStorageName(path);

@@ -63,7 +63,10 @@ def main():
         return 1
     names = zipfile.ZipFile(wheels[0]).namelist()
     print("wheel %s: %s" % (os.path.basename(wheels[0]), ", ".join(names)))
-    for needed in ("ldcorrect/__init__.py", "ldcorrect/_capi.py", "ldcorrect/py.typed"):
+    # every module of the package (it is one module per job, re-exported by __init__.py)
+    modules = sorted("ldcorrect/" + f for f in os.listdir(os.path.join(package, "ldcorrect"))
+                     if f.endswith(".py"))
+    for needed in modules + ["ldcorrect/py.typed"]:
         if needed not in names:
             print("FAILED: the wheel lacks %s" % needed)
             return 1

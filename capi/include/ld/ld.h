@@ -491,7 +491,7 @@ LD_API ld_status ld_export_opencv(const ld_model* model, int width, int height, 
  * ld_model_save. */
 LD_API ld_status ld_export_opencv_save(const ld_model* model, int width, int height, const char* path);
 
-/* ---- the parameters described (capi/src/ld_c.cpp) ---------------------------------------- */
+/* ---- the parameters described (capi/src/ld_c_params.cpp) --------------------------------- */
 
 /** How a parameter is stored in ld_params. */
 typedef enum ld_param_type {

@@ -2,7 +2,8 @@
 // list: EstimationParams' constructor, validate() and its cv::FileStorage read/write
 // (params.cpp), the public descriptors cv::ld::paramInfo() (so ld_correct's options and --help),
 // and the C API's copies between ld_params and EstimationParams and its ld_param_describe()
-// (capi/src/ld_c.cpp, which fails to compile when ld.h's ld_params lacks a C field named here).
+// (capi/src/ld_c_params.cpp, which fails to compile when ld.h's ld_params lacks a C field
+// named here).
 // Tests check the rest against it: the fields of params.hpp (a static_assert in params.cpp), the
 // Python and Go bindings, ld_correct --help and doc/parameters.md.
 //
