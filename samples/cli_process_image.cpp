@@ -44,19 +44,10 @@ apply says so in @p notes. */
 void correct(const Mat& image, Mat& corrected, const ld::DivisionModel& model, const Options& o,
              std::vector<String>& notes)
 {
-    const Size size = image.size();
-    if (ld::singularRadius(model) <= ld::maxRadius(size, model.center))
-    {
-        Mat map1, map2;
-        ld::initUndistortDivisionMapWithFraming(model, size, ld::getUndistortedFramingFov(model, size, o.fov), Size(),
-                                                CV_32FC1, map1, map2);
-        remap(image, corrected, map1, map2, INTER_LINEAR, BORDER_CONSTANT);
-        return;
-    }
-    if (o.fovGiven)
+    if (o.fovGiven && ld::singularRadius(model) > ld::maxRadius(image.size(), model.center))
         notes.push_back("--fov applies only to a lens whose singular circle lies inside the frame (a circular fisheye); "
                         "this image was framed by --alpha");
-    ld::undistortDivision(image, corrected, model, o.alpha);
+    ld::undistortDivision(image, corrected, model, o.alpha, Size(), INTER_LINEAR, BORDER_CONSTANT, Scalar(), o.fov);
 }
 
 } // namespace

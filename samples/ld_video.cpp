@@ -420,12 +420,8 @@ int main(int argc, char** argv)
     Mat map1, map2;
     try
     {
-        // A circular fisheye has no border to frame by: its field of view frames it.
-        const bool circular = ld::singularRadius(model) <= ld::maxRadius(size, model.center);
-        ld::initUndistortDivisionMapWithFraming(model, size,
-                                                circular ? ld::getUndistortedFramingFov(model, size, o.fov)
-                                                         : ld::getUndistortedFraming(model, size, o.alpha),
-                                                Size(), CV_16SC2, map1, map2);
+        // A circular fisheye has no border to frame by: --fov frames it.
+        ld::initUndistortDivisionMap(model, size, CV_16SC2, map1, map2, o.alpha, Size(), o.fov);
     }
     catch (const cv::Exception& e)
     {

@@ -92,12 +92,9 @@ ld_undistorter* makeUndistorter(const cv::ld::DivisionModel& model, cv::Size inS
         // converting once here gives the same pixels faster and in less memory. Nearest rounds
         // float maps but truncates fixed ones, and fixed coordinates stop at 32767.
         const bool fixed = f.interpolation != LD_INTERP_NEAREST && inSize.width < 32000 && inSize.height < 32000;
-        // A circular fisheye has no border to frame by: its field of view frames it.
-        const bool circular = cv::ld::singularRadius(model) <= cv::ld::maxRadius(inSize, model.center);
-        const cv::Matx33d framing = circular ? cv::ld::getUndistortedFramingFov(model, inSize, f.fovDeg, f.outSize)
-                                             : cv::ld::getUndistortedFraming(model, inSize, f.alpha, f.outSize);
-        cv::ld::initUndistortDivisionMapWithFraming(model, inSize, framing, f.outSize, fixed ? CV_16SC2 : CV_32FC1,
-                                                    u->map1, u->map2);
+        // A circular fisheye has no border to frame by: fov_deg frames it.
+        cv::ld::initUndistortDivisionMap(model, inSize, fixed ? CV_16SC2 : CV_32FC1, u->map1, u->map2, f.alpha,
+                                         f.outSize, f.fovDeg);
     }
     catch (...)
     {

@@ -97,14 +97,17 @@ double reachInRect(Point2d c, double dx, double dy, Size size)
 
 } // namespace
 
-Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double alpha, Size newImageSize)
+Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double alpha, Size newImageSize,
+                              double fovDeg)
 {
     checkModel(model, imageSize);
     const Size out = outputSize(imageSize, newImageSize);
     if (!std::isfinite(alpha) || alpha > 1.0)
         CV_Error_(Error::StsOutOfRange, ("alpha must be negative (model's own framing) or in [0, 1], got %g", alpha));
+    if (!(fovDeg > 0.0 && fovDeg < 180.0))
+        CV_Error_(Error::StsOutOfRange, ("the field of view must be in (0, 180) degrees, got %g", fovDeg));
     if (singularRadius(model) <= maxRadius(imageSize, model.center))
-        return getUndistortedFramingFov(model, imageSize, kDefaultFovDeg, newImageSize);
+        return getUndistortedFramingFov(model, imageSize, fovDeg, newImageSize);
     const Point2d c = model.center;
     double scale = 1.0; // corrected pixels per output pixel
     Point2d cOut;
@@ -177,9 +180,10 @@ Matx33d getUndistortedFramingFov(const DivisionModel& model, Size imageSize, dou
 }
 
 void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1type, OutputArray map1,
-                              OutputArray map2, double alpha, Size newImageSize)
+                              OutputArray map2, double alpha, Size newImageSize, double fovDeg)
 {
-    initUndistortDivisionMapWithFraming(model, imageSize, getUndistortedFraming(model, imageSize, alpha, newImageSize),
+    initUndistortDivisionMapWithFraming(model, imageSize,
+                                        getUndistortedFraming(model, imageSize, alpha, newImageSize, fovDeg),
                                         newImageSize, m1type, map1, map2);
 }
 
@@ -355,7 +359,7 @@ void initUndistortDivisionMapWithFraming(const DivisionModel& model, Size imageS
 }
 
 void undistortDivision(InputArray src, OutputArray dst, const DivisionModel& model, double alpha, Size newImageSize,
-                       int interpolation, int borderMode, const Scalar& borderValue)
+                       int interpolation, int borderMode, const Scalar& borderValue, double fovDeg)
 {
     Mat in = src.getMat();
     if (in.empty())
@@ -367,7 +371,7 @@ void undistortDivision(InputArray src, OutputArray dst, const DivisionModel& mod
         CV_Error_(Error::StsUnsupportedFormat, ("src type %s is not supported; use 1-4 channels of 8U, 16U, 16S, 32F "
                                                 "or 64F", typeToString(in.type()).c_str()));
     Mat map1, map2;
-    initUndistortDivisionMap(model, in.size(), CV_32FC1, map1, map2, alpha, newImageSize);
+    initUndistortDivisionMap(model, in.size(), CV_32FC1, map1, map2, alpha, newImageSize, fovDeg);
     if (in.data == dst.getMat().data)
         in = in.clone(); // remap cannot work in place
     remap(in, dst, map1, map2, interpolation, borderMode, borderValue);

@@ -27,13 +27,13 @@ coordinates (those of DivisionModel::undistortPoint) to pixels of the output ima
   interpolate the scale.
 @param newImageSize output size; Size() means imageSize.
 
-A model whose singular circle lies inside the frame (singularRadius() below r_max: a circular
-fisheye, kappa <= -1) corrects only the picture inside that circle, and its corrected image has no
-border to frame by: it is framed to the field of view kDefaultFovDeg, whatever alpha (which is
-still checked); getUndistortedFramingFov chooses another.
+@param fovDeg a model whose singular circle lies inside the frame (singularRadius() below r_max: a
+  circular fisheye, kappa <= -1) corrects only the picture inside that circle, and its corrected
+  image has no border to frame by: it is framed to this field of view (getUndistortedFramingFov),
+  whatever alpha (which is still checked). In (0, 180) degrees.
 */
 CV_EXPORTS_W Matx33d getUndistortedFraming(const DivisionModel& model, Size imageSize, double alpha = -1.0,
-                                           Size newImageSize = Size());
+                                           Size newImageSize = Size(), double fovDeg = kDefaultFovDeg);
 
 /** @brief Framing of the corrected image by field of view, for a model whose singular circle lies in
 the frame (a circular fisheye).
@@ -66,11 +66,11 @@ coordinates outside the input, so remap's border handling paints them.
 @param m1type CV_32FC1 (map1 = x, map2 = y), CV_32FC2 (map1 = xy, map2 empty) or CV_16SC2
   (fixed point, as cv::convertMaps makes).
 @param map1, map2 the maps.
-@param alpha, newImageSize framing, see getUndistortedFraming.
+@param alpha, newImageSize, fovDeg framing, see getUndistortedFraming.
 */
 CV_EXPORTS_W void initUndistortDivisionMap(const DivisionModel& model, Size imageSize, int m1type,
                                            OutputArray map1, OutputArray map2, double alpha = -1.0,
-                                           Size newImageSize = Size());
+                                           Size newImageSize = Size(), double fovDeg = kDefaultFovDeg);
 
 /** @brief initUndistortDivisionMap with a framing of the caller's: @p framing maps corrected model
 coordinates to output pixels (getUndistortedFraming, getUndistortedFramingFov, or any scale and
@@ -87,7 +87,7 @@ CV_8U, CV_16U and CV_32F (any type cv::remap takes). To correct many frames, mak
 CV_EXPORTS_W void undistortDivision(InputArray src, OutputArray dst, const DivisionModel& model,
                                     double alpha = -1.0, Size newImageSize = Size(),
                                     int interpolation = INTER_LINEAR, int borderMode = BORDER_CONSTANT,
-                                    const Scalar& borderValue = Scalar());
+                                    const Scalar& borderValue = Scalar(), double fovDeg = kDefaultFovDeg);
 
 //! @}
 
