@@ -148,20 +148,31 @@ double DivisionModel::distortRadius(double rHat) const
         if (corrected(hi) < rHat)
             return -1.0;
     }
-    double r = std::min(rHat, hi);
-    for (int it = 0; it < 100; ++it)
+    /* Newton inside a bisection bracket. Newton only where the corrected radius is within half of
+    rHat of the target: near a pole of D the corrected radius explodes, D rounds to a tiny value of
+    either sign, and Newton's step r D / (r D') is tiny there too, which a test on the step's size
+    took for convergence (a round trip through the pole radius instead of the root, on 12 % of
+    barrel models with k2 < 0 and a corrected radius beyond the pole's). So the start is never the
+    bracket's limit, the steps near the pole are bisections, and convergence is tested on the
+    residual or on the bracket's width. */
+    double r = rHat < hi ? rHat : 0.5 * (lo + hi);
+    for (int it = 0; it < 200; ++it)
     {
         const double f = corrected(r) - rHat;
         if (f > 0) hi = r; else lo = r;
-        const double r2 = r * r;
-        const double D = 1.0 + k1 * r2 + k2 * r2 * r2;
-        const double dD = 2.0 * k1 * r + 4.0 * k2 * r2 * r;
-        const double df = (D - r * dD) / (D * D);
-        double next = (df > 0) ? r - f / df : 0.5 * (lo + hi);
-        if (!(next > lo && next < hi))
-            next = 0.5 * (lo + hi);
-        if (std::abs(next - r) <= 1e-13 * std::max(1.0, r))
-            return next;
+        if (std::abs(f) <= 1e-13 * rHat || hi - lo <= 1e-13 * std::max(1.0, hi))
+            return r;
+        double next = 0.5 * (lo + hi);
+        if (std::abs(f) < 0.5 * rHat)
+        {
+            const double r2 = r * r;
+            const double D = 1.0 + k1 * r2 + k2 * r2 * r2;
+            const double dD = 2.0 * k1 * r + 4.0 * k2 * r2 * r;
+            const double df = (D - r * dD) / (D * D);
+            const double newton = r - f / df;
+            if (df > 0 && newton > lo && newton < hi)
+                next = newton;
+        }
         r = next;
     }
     return r;

@@ -81,6 +81,34 @@ TEST(DivisionModel, TwoParameterRoundTrip)
     EXPECT_LT(worst, 1e-9);
 }
 
+TEST(DivisionModel, TwoParameterInverseBeyondThePoleRadius)
+{
+    // Barrel k1 and k2 < 0: D = 1 + k1 r^2 + k2 r^4 has a pole, and corrected radii far beyond the
+    // pole's radius (the corners of a strong lens's corrected image) have their photo radius just
+    // inside it. Starting the inverse on the pole, where D rounds to a tiny value, used to return
+    // the pole itself on about 12 % of these models (their corrected radius then ~1e18).
+    const double R = 600;
+    RNG rng(7);
+    int checked = 0;
+    for (int k = 0; k < 1000; ++k)
+    {
+        const double k1n = rng.uniform(-0.9, -0.1), k2n = rng.uniform(-0.3, -0.001);
+        const DivisionModel m(k1n / (R * R), Point2d(0, 0), k2n / std::pow(R, 4));
+        const double pole = m.monotonicRadius();
+        ASSERT_TRUE(std::isfinite(pole));
+        for (int i = 0; i < 20; ++i)
+        {
+            const double rHat = pole * rng.uniform(0.5, 20.0);
+            const double r = m.distortRadius(rHat);
+            ASSERT_GT(r, 0.0) << "k1n " << k1n << " k2n " << k2n << " rHat " << rHat;
+            ASSERT_LT(r, pole);
+            ASSERT_NEAR(m.undistortRadius(r), rHat, 1e-9 * rHat) << "k1n " << k1n << " k2n " << k2n;
+            ++checked;
+        }
+    }
+    EXPECT_EQ(checked, 20000);
+}
+
 TEST(DivisionModel, PointArraysMatchSinglePoints)
 {
     const DivisionModel m = DivisionModel::fromP(0.8, Size(640, 480));
