@@ -220,8 +220,6 @@ Options parseCommandLine(int argc, char** argv)
         usageError("--apply-model and --save-model cannot be combined");
     if (o.joint && !o.applyModel.empty())
         usageError("--joint estimates a model, --apply-model uses a saved one: choose one");
-    if (o.joint && o.params.model != ld::MODEL_K1)
-        usageError("--joint fits the one-parameter model only (--model k1)");
     return o;
 }
 

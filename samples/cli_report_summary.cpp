@@ -18,6 +18,17 @@ std::string lensFigure(const ld::EstimationReport& rep)
     return cv::format("kappa = %.4f +- %.4f (no p: the singular circle lies inside the frame)", rep.kappa, rep.kappaStd);
 }
 
+//! "k1 = ..." and, for the extended models, k2 and the centre with the model's name.
+std::string modelFigure(const ld::DivisionModel& m, int fittedModel)
+{
+    if (fittedModel == ld::MODEL_K1)
+        return cv::format("k1 = %.6g", m.k1);
+    const std::string centre = cv::format("centre (%.1f, %.1f)", m.center.x, m.center.y);
+    if (fittedModel == ld::MODEL_K1_CENTER)
+        return cv::format("k1 = %.6g, %s (k1-center)", m.k1, centre.c_str());
+    return cv::format("k1 = %.6g, k2 = %.6g, %s (k1k2-center)", m.k1, m.k2, centre.c_str());
+}
+
 } // namespace
 
 void printSummary(const InputResult& r)
@@ -28,14 +39,16 @@ void printSummary(const InputResult& r)
         return;
     }
     if (r.joint)
-        std::fprintf(stderr, "%s: joint %s (p0 = %.2f) from %zu images, k1 = %.6g; this image: %d lines, %d points, "
+        std::fprintf(stderr, "%s: joint %s (p0 = %.2f) from %zu images, %s; this image: %d lines, %d points, "
                      "E = %.4g px^2\n",
-                     r.image.c_str(), lensFigure(r.joint->joint).c_str(), r.report.p0, r.joint->images.size(), r.model.k1, r.report.numLines,
-                     r.report.numPoints, r.report.error);
+                     r.image.c_str(), lensFigure(r.joint->joint).c_str(), r.report.p0, r.joint->images.size(),
+                     modelFigure(r.model, r.joint->joint.fittedModel).c_str(), r.report.numLines, r.report.numPoints,
+                     r.report.error);
     else if (r.estimated)
-        std::fprintf(stderr, "%s: %s (p0 = %.2f), k1 = %.6g, %d lines, %d points, E = %.4g px^2 (E(p0) = "
+        std::fprintf(stderr, "%s: %s (p0 = %.2f), %s, %d lines, %d points, E = %.4g px^2 (E(p0) = "
                      "%.4g), %.0f ms, %s\n",
-                     r.image.c_str(), lensFigure(r.report).c_str(), r.report.p0, r.model.k1, r.report.numLines,
+                     r.image.c_str(), lensFigure(r.report).c_str(), r.report.p0,
+                     modelFigure(r.model, r.report.fittedModel).c_str(), r.report.numLines,
                      r.report.numPoints, r.report.error, r.report.error0, r.estimateMs,
                      r.report.reliable ? "reliable" : "UNRELIABLE (see the warnings)");
     else if (r.rescaledFrom.area() > 0)

@@ -162,7 +162,12 @@ foreach(case "canny-sigma:-1:canny" "max-lines:2.5:integer" "p-step:abc:expects 
 endforeach()
 ld_cli_test(bad_unknown_option ARGS --rc 2 --stderr "unknown option '--frobnicate'" -- ${CORRECT} ${IN}/cam_0.png --frobnicate)
 ld_cli_test(bad_no_input ARGS --rc 2 --stderr "no input image" -- ${CORRECT})
-ld_cli_test(bad_joint_model ARGS --rc 2 --stderr "one-parameter" -- ${CORRECT} --joint ${IN}/few_0.png --model k1-center)
+# the joint estimate fits the extended models too (it refused them before)
+ld_cli_test(joint_extended_model ARGS --json - --expect "[x['fitted_model'] for x in d] == ['k1-center'] * 3"
+  --expect "len(set((x['model']['cx'], x['model']['cy']) for x in d)) == 1 and d[0]['model']['cx'] != 319.5"
+  --stderr "joint p = .*from 3 images, k1 = .*, centre \\([0-9.]+, [0-9.]+\\) \\(k1-center\\)"
+  -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
+     --json - --overwrite)
 # several inputs with bad ones among them: the others are still processed, the largest code wins
 ld_cli_test(mixed_inputs ARGS --rc 1 --json -
   --expect "len(d) == 5 and [('model' in x) for x in d] == [True, False, False, False, True]"

@@ -173,7 +173,11 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
         const double e = wholeImageError(s.truth, m).rmsPx;
         std::printf("%s joint over %zu photos: %.2f px, floor %.2f (%.2fx)\n", name, s.images.size(), e, s.floor,
                     e / s.floor);
-        EXPECT_LE(e, 1.3 * s.floor) << name;
+        // The target. Both lenses are strong barrel (kappa -0.6 and -0.8): the joint
+        // estimate fits k2 and the centre too (joint_estimation.cpp); measured 1.07x and 1.04x
+        // (with the one-parameter model 1.25x and 1.04x).
+        EXPECT_LE(e, 1.25 * s.floor) << name;
+        EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER) << name;
         EXPECT_GT(jr.joint.pStd, 0.0);
     }
 }
@@ -265,4 +269,54 @@ TEST(RealLenses, CircularFisheyeAgainstItsProjection)
     EXPECT_LE(e, 1.25 * s.floor);
     EXPECT_GT(jr.joint.imageCircleRadius, 0.0);
     EXPECT_LT(jr.joint.kappa, -1.0);
+}
+
+namespace {
+
+/** A full-frame fisheye in the realgt format, rendered: 6 photos of the room through an
+equidistant lens whose image circle (180 degrees across) lies beyond the frame (1.25 of the half
+diagonal, so 144 degrees across the diagonal and no black surround). Written once per run. */
+const std::string& fullFrameFisheyeSet()
+{
+    static const std::string dir = [] {
+        const std::filesystem::path d =
+            std::filesystem::temp_directory_path() / ("ld_full_frame_fisheye_" + std::to_string((long)getpid()));
+        std::filesystem::create_directories(d);
+        ld::FisheyeRoomParams params;
+        params.halfFovDeg = 90;
+        params.circleFraction = 1.25;
+        ld::writeFisheyeRoomSet(d.string(), params, 6);
+        std::atexit([] {
+            std::error_code ec;
+            std::filesystem::remove_all(std::filesystem::temp_directory_path() /
+                                            ("ld_full_frame_fisheye_" + std::to_string((long)getpid())),
+                                        ec);
+        });
+        return d.string();
+    }();
+    return dir;
+}
+
+} // namespace
+
+TEST(RealLenses, JointFullFrameFisheyeFitsTheSecondTerm)
+{
+    // One parameter cannot follow an equidistant projection to the corners (kappa about -0.57
+    // here: kStrongBarrelKappa): the one-parameter joint estimate measured 2.28 floors on this
+    // set, and the joint estimate with k2 and the centre 0.51.
+    const SetRun& s = runSet(fullFrameFisheyeSet());
+    EXPECT_EQ(s.failures, 0);
+    ld::JointEstimationReport jr;
+    const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
+    const double e = wholeImageError(s.truth, m).rmsPx;
+    std::printf("full-frame fisheye joint: %.2f px (%.2fx floor %.2f)\n", e, e / s.floor, s.floor);
+    EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER);
+    EXPECT_LE(e, s.floor);
+    EXPECT_TRUE(jr.joint.reliable);
+    // The one-parameter model, asked for explicitly, is still the paper's.
+    ld::EstimationParams k1;
+    k1.model = ld::MODEL_K1_CENTER;
+    ld::JointEstimationReport jrCentre;
+    ld::estimateDivisionModelJoint(s.images, k1, &jrCentre);
+    EXPECT_NE(jrCentre.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER);
 }

@@ -54,7 +54,13 @@ static void test_joint(void)
     /* two images of one camera: one model, every line from one of them */
     EXPECT_OK(ld_estimate_joint(both, 2, NULL, &model, &report, &jr));
     EXPECT_TRUE(fabs(model.p - 1.0) < 0.05 && report.lines_found == 1);
-    EXPECT_TRUE(model.cx == (W - 1) / 2.0 && model.cy == (H - 1) / 2.0 && report.width == W);
+    /* p = 1 is a strong barrel lens (kappa -0.5): two images may keep k2 and the centre as well */
+    EXPECT_TRUE(report.width == W);
+    if (report.fitted_model == LD_MODEL_K1)
+        EXPECT_TRUE(model.cx == (W - 1) / 2.0 && model.cy == (H - 1) / 2.0 && model.k2 == 0);
+    else
+        EXPECT_TRUE(report.fitted_model == LD_MODEL_K1K2_CENTER && fabs(model.cx - (W - 1) / 2.0) < 0.05 * W &&
+                    fabs(model.cy - (H - 1) / 2.0) < 0.05 * H);
     EXPECT_OK(ld_joint_result_joint(jr, &joint));
     EXPECT_OK(ld_result_line_count(joint, &lines));
     EXPECT_TRUE(lines == (size_t)report.num_lines && lines > 0);
@@ -104,8 +110,16 @@ static void test_joint(void)
     b.channels = 2;
     EXPECT(ld_estimate_joint(both, 2, NULL, NULL, NULL, &jr), LD_ERROR_UNSUPPORTED_FORMAT, "images[1]->channels");
     b.channels = 1;
+    /* the extended models are fitted jointly too (with Ceres; without it, not implemented) */
     params.model = LD_MODEL_K1_CENTER;
-    EXPECT(ld_estimate_joint(both, 2, &params, NULL, NULL, &jr), LD_ERROR_NOT_IMPLEMENTED, "");
+    {
+        const ld_status st = ld_estimate_joint(both, 2, &params, NULL, &report, &jr);
+        EXPECT_TRUE(st == LD_OK || st == LD_ERROR_NOT_IMPLEMENTED);
+        if (st == LD_OK)
+            EXPECT_TRUE(report.fitted_model == LD_MODEL_K1_CENTER || report.fitted_model == LD_MODEL_K1);
+        ld_joint_result_destroy(jr);
+        jr = NULL;
+    }
     params.model = LD_MODEL_K1;
     params.p_step = 0;
     EXPECT(ld_estimate_joint(both, 2, &params, NULL, NULL, &jr), LD_ERROR_OUT_OF_RANGE, "params->p_step");

@@ -210,8 +210,12 @@ def test_joint_estimate(ld):
     assert "JointResult(p=" in repr(j)
     with pytest.raises(ld.BadSizeError, match=r"images\[1\] is 160 x 120 but images\[0\] is 320 x 240"):
         ld.estimate_joint([a, a[:120, :160]])
-    with pytest.raises(ld.NotImplementedInBuildError):
-        ld.estimate_joint([a, b], model="k1-center")
+    # the extended models are fitted jointly too (a build without Ceres says it has none)
+    try:
+        jc = ld.estimate_joint([a, b], model="k1-center")
+        assert jc.report.fitted_model in ("k1-center", "k1")
+    except ld.NotImplementedInBuildError:
+        pass
     with pytest.raises(ld.NoLinesError):
         ld.estimate_joint([np.full((60, 80), 7, np.uint8)] * 2)
     with pytest.raises(ld.BadSizeError, match="at least one image"):

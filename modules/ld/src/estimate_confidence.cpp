@@ -230,7 +230,7 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
                                  "move at which the lines are rejected): the Hough peak and the lines' straightness "
                                  "disagree; check the lines (--lines) and the score curve (--score-plot)",
                                  report.p0, pSearch, far));
-    if (out.modelKind != params.model)
+    if (!out.automaticModel && out.modelKind != params.model)
         reasons.push_back("the extended model's centre (or k2) is not determined by these lines (see the warning "
                           "above): the one-parameter model was returned instead");
     // A centre whose 3-sigma range covers the whole region a lens's centre may lie in (the

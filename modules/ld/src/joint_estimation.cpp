@@ -56,11 +56,11 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
 {
     const double tStart = detail::nowMs();
     paramsIn.validate();
-    if (paramsIn.model != MODEL_K1)
-        CV_Error(Error::StsNotImplemented, "the joint estimate fits the one-parameter model only (model = k1)");
-    if (!haveCeresRefinement() && paramsIn.refineMethod != REFINE_NEWTON)
-        CV_Error(Error::StsNotImplemented, "the Ceres refinement (refine = ceres or both) needs Ceres, and this build "
-                                           "of ld has none: use refine = newton");
+    if (!haveCeresRefinement() && (paramsIn.model != MODEL_K1 || paramsIn.refineMethod != REFINE_NEWTON))
+        CV_Error(Error::StsNotImplemented, "the Ceres refinement (refine = ceres or both) and the models k1-center and "
+                                           "k1k2-center need Ceres, and this build of ld has none: rebuild ld with "
+                                           "-DLD_WITH_CERES=ON and libceres-dev installed, or use refine = newton with "
+                                           "model = k1");
     EstimationParams params = paramsIn;
     params.fastSearch = false;
 
@@ -218,8 +218,13 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
 
     // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
     t = detail::nowMs();
+    /* Several photos' lines cover the frame, so the second term and the centre of a strong barrel
+    lens are determined where one photo's seldom are: the joint estimate fits them when the
+    one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they are
+    determined (measured, doc/accuracy.md: 8 photos of the action camera 0.90 -> 0.77 px, rendered
+    full-frame fisheyes 2.3-3 floors -> 0.3-0.5). One image is the estimate of that image. */
     detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                     params, searchRadius);
+                                                     params, searchRadius, n > 1);
     out.imageCircleRadius = circle;
     joint.timings.refine = detail::nowMs() - t;
     const DivisionModel& model = out.chosen.model;

@@ -396,10 +396,44 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
     out.cornerStd = std::sqrt(std::max(0.0, V.at<double>(0, 0) + V.at<double>(1, 1)));
 }
 
+/** The extended model's own noise, agreement and covariance (extendedCovariance): the lines
+judged about its centre and with its k2 (about the image centre, an off-centre lens makes every
+line disagree, which is what the extended model removes). */
+void extendedUncertainty(Stage3Outcome& out, const std::vector<DetectedLine>& lines, double correlation)
+{
+    const DivisionModel& m = out.chosen.model;
+    const PointsAboutCentre atExt{ m.center, out.rMax, m.k2 };
+    const double kappaExt = m.k1 * out.rMax * out.rMax;
+    double sigma2Ext = 0;
+    const std::vector<LineEvidence> evExt = lineEvidence(lines, atExt, kappaExt, correlation, sigma2Ext);
+    const std::vector<double> zExt = zScores(evExt, kappaExt);
+    double chi2Ext = 0;
+    int dofExt = 0;
+    for (double zj : zExt)
+        if (std::isfinite(zj))
+        {
+            chi2Ext += zj * zj;
+            ++dofExt;
+        }
+    out.agreement = dofExt > 1 ? std::sqrt(chi2Ext / (dofExt - 1)) : 1.0;
+    extendedCovariance(out, lines, 2.0 * correlation * sigma2Ext * std::max(1.0, out.agreement * out.agreement));
+}
+
+//! @p lines refitted at @p model, with their Hough votes.
+void refitAt(std::vector<DetectedLine>& lines, const DivisionModel& model)
+{
+    for (DetectedLine& l : lines)
+    {
+        const double votes = l.line.votes;
+        l.line = fitCorrectedLine(l.points, model);
+        l.line.votes = votes;
+    }
+}
+
 } // namespace
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius)
+                           const EstimationParams& params, double searchRadius, bool extendStrongBarrel)
 {
     Stage3Outcome out;
     out.imageSize = size;
@@ -422,7 +456,9 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     rule that drops a line about the image centre (its residual, its own p) drops first the lines
     that pin down an off-centre lens's centre, since those are the ones a fixed centre leaves
     least straight. They judge the lines at their own model instead (refinement loop below). */
-    const std::vector<ImageLines> associatedAtP0 = params.model != MODEL_K1 ? images : std::vector<ImageLines>();
+    const bool mayExtend = extendStrongBarrel && params.model == MODEL_K1 && haveCeresRefinement();
+    const std::vector<ImageLines> associatedAtP0 =
+        params.model != MODEL_K1 || mayExtend ? images : std::vector<ImageLines>();
 
     /* The one-parameter model, alternated with stage 2b. Points associated at the grid value p0
     are those that are straight *at p0*, which pulls the refined p back towards p0 (measured: up
@@ -501,7 +537,11 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                    "to the fold p = -0.5)",
                    p0, refined.p, pSearched[0], pSearched[1]));
 
-    if (params.model != MODEL_K1)
+    // The rule for strong barrel lenses (kStrongBarrelKappa), where the caller allows it.
+    const bool automatic = mayExtend && refined.model.k1 * rMax * rMax <= kStrongBarrelKappa;
+    const int extendedKind = automatic ? MODEL_K1K2_CENTER : params.model;
+    out.automaticModel = automatic;
+    if (extendedKind != MODEL_K1)
     {
         /* The extended models start from the one-parameter rounds' model and lines. Their lines
         were associated about the image centre: once the centre moves, points near the border move
@@ -513,7 +553,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         model, about 1 px with the robust step below). So each round first finds the model most
         lines agree on (a Cauchy loss per line, see detail::refineDivisionModelCeres), drops the
         lines that disagree with it, and only then minimises E itself on the lines that are left. */
-        const char* name = params.model == MODEL_K1_CENTER ? "k1-center" : "k1k2-center";
+        const char* name = extendedKind == MODEL_K1_CENTER ? "k1-center" : "k1k2-center";
         std::vector<ImageLines> ext = associatedAtP0;
         DivisionModel model = refined.model;
         RefinementResult res;
@@ -528,7 +568,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         for (int round = 0; round <= kMaxAssociationRounds; ++round)
         {
             std::vector<DetectedLine> current = pooled(ext);
-            const RefinementResult robust = refineDivisionModelCeres(current, model, size, params.model, params,
+            const RefinementResult robust = refineDivisionModelCeres(current, model, size, extendedKind, params,
                                                                      robustScale(current, model), false, searchRadius);
             iterations += robust.iterations;
             if (runsOff(robust.model))
@@ -537,7 +577,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 break;
             }
             dropInconsistentLines(ext, robust.model);
-            res = refineDivisionModelCeres(pooled(ext), robust.model, size, params.model, params, 0.0, false,
+            res = refineDivisionModelCeres(pooled(ext), robust.model, size, extendedKind, params, 0.0, false,
                                            searchRadius);
             iterations += res.iterations;
             if (runsOff(res.model))
@@ -564,7 +604,22 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
         const double extRMax = radiusAbout(res.model.center);
-        if (!std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax))
+        const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
+        bool determined = true;
+        if (automatic && !ranOff)
+        {   // kept only where the lines determine it (kMaxExtendedCornerStd)
+            Stage3Outcome trial = out;
+            trial.chosen = res;
+            trial.modelKind = extendedKind;
+            trial.rMax = extRMax;
+            std::vector<DetectedLine> lines = pooled(ext);
+            refitAt(lines, res.model);
+            extendedUncertainty(trial, lines, correlation);
+            determined = trial.cornerStd <= kMaxExtendedCornerStd;
+        }
+        if (automatic && (ranOff || !determined))
+            ; // the one-parameter model stays, as asked for; fittedModel says which was returned
+        else if (ranOff)
         {
             out.warnings.push_back(format(
                 "the %s model could not be fitted to these lines (its centre went %.0f px from the image centre%s): "
@@ -583,7 +638,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                                               params.maxIterations));
             images = std::move(ext);
             out.chosen = res;
-            out.modelKind = params.model;
+            out.modelKind = extendedKind;
             out.producedBy = REFINE_CERES;
             out.rMax = extRMax;
         }
@@ -593,14 +648,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                                       params.maxIterations));
 
     // The final lines, fitted at the model, with their Hough votes.
-    const DivisionModel& model = out.chosen.model;
     for (ImageLines& im : images)
-        for (DetectedLine& l : im.lines)
-        {
-            const double votes = l.line.votes;
-            l.line = fitCorrectedLine(l.points, model);
-            l.line.votes = votes;
-        }
+        refitAt(im.lines, out.chosen.model);
 
     /* Uncertainty of kappa (then p): the Gauss-Newton variance 2 L sigma^2 / S'' of the sum S of
     squared distances over all lines, at its minimum, scaled by the lines' reduced chi-square when
@@ -638,27 +687,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         out.pStd = kappaStd / ((1 + kappa) * (1 + kappa));
 
         if (out.modelKind != MODEL_K1)
-        {
-            /* The extended model's own noise and agreement: the lines judged about its centre and
-            with its k2 (about the image centre, an off-centre lens makes every line disagree, which
-            is what the extended model removes). */
-            const DivisionModel& m = out.chosen.model;
-            const PointsAboutCentre atExt{ m.center, out.rMax, m.k2 };
-            const double kappaExt = m.k1 * out.rMax * out.rMax;
-            double sigma2Ext = 0;
-            const std::vector<LineEvidence> evExt = lineEvidence(all, atExt, kappaExt, correlation, sigma2Ext);
-            const std::vector<double> zExt = zScores(evExt, kappaExt);
-            double chi2Ext = 0;
-            int dofExt = 0;
-            for (double zj : zExt)
-                if (std::isfinite(zj))
-                {
-                    chi2Ext += zj * zj;
-                    ++dofExt;
-                }
-            out.agreement = dofExt > 1 ? std::sqrt(chi2Ext / (dofExt - 1)) : 1.0;
-            extendedCovariance(out, all, 2.0 * correlation * sigma2Ext * std::max(1.0, out.agreement * out.agreement));
-        }
+            extendedUncertainty(out, all, correlation);
     }
     return out;
 }

@@ -129,9 +129,12 @@ TEST(JointEstimation, OneImageIsTheSingleEstimate)
 
 TEST(JointEstimation, SameImageTwiceGivesTheSameModel)
 {
+    // A lens below kStrongBarrelKappa (p 0.55: kappa -0.35), where two images are fitted with the
+    // paper's one parameter as one image is (a strong barrel lens gets k2 and the centre from two
+    // images, and doubled lines halve the variance that decides whether they are kept).
     SyntheticSceneParams sp;
     sp.kind = SCENE_CHECKERBOARD;
-    sp.p = 1.13;
+    sp.p = 0.55;
     DivisionModel truth;
     const Mat image = renderDistortedScene(sp, truth);
     const DivisionModel once = estimateDivisionModelJoint(std::vector<Mat>{ image });
@@ -202,10 +205,13 @@ TEST(JointEstimation, RefusesBadInput)
     bad.cannySigma = -1;
     EXPECT_EQ(codeOf([&] { estimateDivisionModelJoint(std::vector<Mat>(1, Mat(120, 160, CV_8UC1)), bad); }),
               Error::StsOutOfRange);
+    // the extended models need Ceres; with it, they are fitted (here: no lines on a uniform image)
     EstimationParams centre;
     centre.model = MODEL_K1_CENTER;
-    EXPECT_EQ(codeOf([&] { estimateDivisionModelJoint(std::vector<Mat>(1, Mat(120, 160, CV_8UC1)), centre); }),
-              Error::StsNotImplemented);
+    EXPECT_EQ(codeOf([&] {
+                  estimateDivisionModelJoint(std::vector<Mat>(2, Mat(120, 160, CV_8UC1, Scalar(9))), centre);
+              }),
+              haveCeresRefinement() ? Error::StsObjectNotFound : Error::StsNotImplemented);
     // a bad image is named
     try
     {

@@ -45,7 +45,15 @@ estimateDivisionModel, with the images pooled where the paper's method pools lin
    points (associateEdgePoints), per image;
 3. Newton (or Ceres, as params.refineMethod says) on E(p) over all the lines of all the images,
    alternated with re-association of each image's points at the refined model, as
-   estimateDivisionModel does.
+   estimateDivisionModel does. With params.model = MODEL_K1, two images or more and a strong
+   barrel lens (kappa = k1 r_max^2 <= -0.4, about 60 degrees from the axis to the corner, beyond
+   which one parameter cannot follow a fisheye's projection), the second term k2 and the centre
+   are fitted too (MODEL_K1K2_CENTER) and kept when the lines determine them (one standard
+   deviation of the model moves no corner by more than 1 px) and the fit does not run off: the
+   joint report's fittedModel says which model was returned. The paper's method fits one
+   parameter; its authors name the two-parameter model as the extension. params.model =
+   MODEL_K1_CENTER or MODEL_K1K2_CENTER fits that model (needs Ceres), as estimateDivisionModel
+   does.
 
 A point belongs to lines of its own image only; images count in proportion to their lines and
 points, as a larger single image would.
@@ -55,14 +63,14 @@ points, as a larger single image would.
   One image gives the same model as estimateDivisionModel.
 @param params estimation parameters (validated). The p grid is always searched exhaustively
   (params.fastSearch is ignored: a coarse-to-fine search of the summed curve would need each
-  image's curve at points chosen jointly). params.model must be MODEL_K1.
+  image's curve at points chosen jointly).
 @param report optional, see JointEstimationReport.
 @return the model, centred on the common image centre.
 
 @throws cv::Exception StsBadArg for an empty list or one that is not an array of images,
 StsBadSize when the images do not all have the same size (the message names the first that
-differs), StsNotImplemented for params.model other than MODEL_K1 (and the Ceres refinements in a
-build without Ceres), StsObjectNotFound ("no lines found") when no image has a usable line, and
+differs), StsNotImplemented for the extended models and the Ceres refinements in a build without
+Ceres, StsObjectNotFound ("no lines found") when no image has a usable line, and
 whatever estimateDivisionModel throws for a bad image (the message says which image).
 */
 CV_EXPORTS DivisionModel estimateDivisionModelJoint(InputArrayOfArrays images,
