@@ -401,8 +401,11 @@ typedef struct ld_joint_result ld_joint_result;
 
 /** Estimates one division model from several images of one camera and lens (same size, same
  * distortion): the lines of every image feed one estimate (cv::ld::estimateDivisionModelJoint).
- * The p grid is always searched in full (params->fast_search is ignored) and params->model must be
- * LD_MODEL_K1. One image gives the model ld_estimate gives.
+ * The p grid is always searched in full (params->fast_search is ignored). With LD_MODEL_K1 and two
+ * images or more, a strong barrel lens (kappa = k1 r_max^2 <= -0.4) is fitted with k2 and the
+ * centre too, kept where the lines determine them (report->fitted_model says which model was
+ * returned); LD_MODEL_K1_CENTER and LD_MODEL_K1K2_CENTER fit that model (they need Ceres: else
+ * LD_ERROR_NOT_IMPLEMENTED). One image gives the model ld_estimate gives.
  *
  * @param images array of `count` (>= 1) pointers to images of one size, each as ld_estimate takes.
  * @param params NULL for the defaults.
