@@ -224,7 +224,9 @@ def estimate_joint(images: Sequence[np.ndarray], params: Optional[Params] = None
     """Estimates one division model from several images of one camera and lens (same size, same
     distortion), e.g. frames of a video: the lines of every image feed one estimate
     (cv::ld::estimateDivisionModelJoint). The p grid is searched in full (``fast_search`` is
-    ignored); ``model`` must be "k1". Parameters as :func:`estimate`.
+    ignored). With ``model`` "k1" and two images or more, a strong barrel lens (kappa <= -0.4) gets
+    k2 and the centre too where the lines determine them (``report.fitted_model`` says which);
+    "k1-center" and "k1k2-center" fit that model. Parameters as :func:`estimate`.
 
     :raises BadSizeError: the images differ in size (the message names the first that differs).
     :raises NoLinesError: no image has a usable line.
