@@ -64,21 +64,22 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         if (hough.p0 == before)
             break;
     }
-    report.p0 = hough.p0;
-    report.pValues = hough.pValues;
-    report.houghScores = hough.scores;
     report.timings.hough = detail::nowMs() - t;
 
     t = detail::nowMs();
-    const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, houghInput.rMax);
     // The cosines and sines of the orientations are the Hough input's centred normals: computed
     // once (38000 points: 1.1 ms of trigonometry serially).
     const detail::AssociationInput edges(houghInput.pts, houghInput.centered.nx, houghInput.centered.ny);
-    std::vector<DetectedLine> lines = detail::associate(edges, model0, hough.lines, params);
+    auto associateAtP0 = [&]() {
+        const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, houghInput.rMax);
+        std::vector<DetectedLine> ls = detail::associate(edges, model0, hough.lines, params);
+        if (ls.empty())
+            detail::throwNoLinesFound("no line has enough aligned edge points to stand out from chance (min-length, "
+                                      "significance and extent tests)");
+        return ls;
+    };
+    std::vector<DetectedLine> lines = associateAtP0();
     report.timings.association = detail::nowMs() - t;
-    if (lines.empty())
-        detail::throwNoLinesFound("no line has enough aligned edge points to stand out from chance (min-length, "
-                             "significance and extent tests)");
 
     /* A circular fisheye is fitted with k2 and the centre (MODEL_K1K2_CENTER) where the model asked
     for is the paper's one-parameter model: no division model is a fisheye's projection, and one
@@ -92,16 +93,26 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         stage3Params.model = MODEL_K1K2_CENTER;
     // Stage 3 (refinement_pipeline.cpp): the estimate of one image is the joint estimate of it.
     t = detail::nowMs();
-    const Vec2d searched(report.pValues.front(), report.pValues.back());
-    auto stage3 = [&](std::vector<DetectedLine> ls, double p) {
+    auto stage3 = [&](std::vector<DetectedLine> ls, double p, bool searchFurther) {
         std::vector<detail::ImageLines> images(1);
         images[0].edges = &edges;
         images[0].lines = std::move(ls);
-        detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, stage3Params, searchRadius);
+        const Vec2d searched(hough.pValues.front(), hough.pValues.back());
+        detail::Stage3Outcome o =
+            detail::refineStage3(images, p, size, searched, stage3Params, searchRadius, false, searchFurther);
         o.imageCircleRadius = circle;
         return std::make_pair(std::move(o), std::move(images[0].lines));
     };
-    auto outcome = stage3(std::move(lines), hough.p0);
+    auto outcome = stage3(std::move(lines), hough.p0, true);
+    if (std::isfinite(outcome.first.searchFurtherTo))
+    {   // the lines want a p beyond the searched range: search up to there, and start again
+        // (if the best p0 stays, the same lines run away again: "no lines found")
+        detail::extendSearchTo(hough, houghInput, params, outcome.first.searchFurtherTo);
+        outcome = stage3(associateAtP0(), hough.p0, false);
+    }
+    report.p0 = hough.p0;
+    report.pValues = hough.pValues;
+    report.houghScores = hough.scores;
     const detail::Stage3Outcome& out = outcome.first;
     lines = std::move(outcome.second);
     report.timings.refine = detail::nowMs() - t;

@@ -176,6 +176,35 @@ bool nextSearchChunk(const std::vector<double>& grid, double best, const Estimat
     return chunk.pMax >= chunk.pMin - eps;
 }
 
+bool searchChunkUpTo(const std::vector<double>& grid, double p, const EstimationParams& params,
+                     EstimationParams& chunk)
+{
+    if (grid.empty())
+        return false;
+    chunk = params;
+    chunk.pMin = grid.back() + params.pStep;
+    const double pMax = std::min(p + kBeyondSearchedP, kMaxSearchedP);
+    if (pMax < chunk.pMin - 1e-9)
+        return false;
+    // on the grid of the range below
+    chunk.pMax = chunk.pMin + std::floor((pMax - chunk.pMin) / params.pStep + 1e-9) * params.pStep;
+    return true;
+}
+
+void extendSearchTo(HoughResult& hough, const HoughInput& in, const EstimationParams& params, double p)
+{
+    EstimationParams chunk;
+    if (searchChunkUpTo(hough.pValues, p, params, chunk))
+        mergeSearchChunk(hough, houghDivisionLines(in, chunk));
+    for (EstimationParams more; nextSearchChunk(hough.pValues, hough.p0, params, more);)
+    {
+        const double before = hough.p0;
+        mergeSearchChunk(hough, houghDivisionLines(in, more));
+        if (hough.p0 == before)
+            break;
+    }
+}
+
 void mergeSearchChunk(HoughResult& into, const HoughResult& more)
 {
     if (more.pValues.empty())

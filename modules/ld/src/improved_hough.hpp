@@ -76,6 +76,18 @@ const double kMinSearchedP = -0.4;
 1.03 r_max. A lens that needs more has its singular circle inside the frame (a circular fisheye),
 which no p expresses. */
 const double kMaxSearchedP = 20.0;
+//! How far past the largest p searched a refinement may go (refineStage3's runaway rule).
+const double kBeyondSearchedP = 1.0;
+
+/** The stretch of the grid above @p grid up to @p p (and kBeyondSearchedP more, at most
+kMaxSearchedP), on the same spacing, in @p chunk; false when there is none. */
+bool searchChunkUpTo(const std::vector<double>& grid, double p, const EstimationParams& params,
+                     EstimationParams& chunk);
+
+/** Extends the search of @p hough (on @p in, with @p params's grid) upwards to cover @p p (up to
+kMaxSearchedP, and one p more, as far as the refinement may go past the range), then on while its
+best lies at the end (nextSearchChunk). For a refinement that ran past the searched range. */
+void extendSearchTo(HoughResult& hough, const HoughInput& in, const EstimationParams& params, double p);
 
 /** Appends (or prepends) the scores of @p more to @p into, a stretch next to it on the same grid,
 and takes its best p and lines when they beat the best so far. */

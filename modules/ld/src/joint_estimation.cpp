@@ -161,8 +161,8 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     };
     sumCurves();
     double t = detail::nowMs();
-    for (EstimationParams chunk; detail::nextSearchChunk(joint.pValues, p0, params, chunk);)
-    {
+    // Every image votes on one more stretch of the grid, and the curves are summed again.
+    auto addChunk = [&](const EstimationParams& chunk) {
         for (size_t i = 0; i < n; ++i)
             if (!data[i].points.empty())
             {
@@ -176,16 +176,22 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
                 report.images[i].pValues = data[i].hough.pValues;
                 report.images[i].houghScores = data[i].hough.scores;
             }
-        const double before = p0;
         sumCurves();
-        if (p0 == before)
-            break;
-    }
+    };
+    auto searchOn = [&]() {
+        for (EstimationParams chunk; detail::nextSearchChunk(joint.pValues, p0, params, chunk);)
+        {
+            const double before = p0;
+            addChunk(chunk);
+            if (p0 == before)
+                break;
+        }
+    };
+    searchOn();
     joint.timings.hough += detail::nowMs() - t;
     joint.p0 = p0;
 
     t = detail::nowMs();
-    const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
     std::vector<detail::AssociationInput> edges;
     edges.reserve(n);
     for (size_t i = 0; i < n; ++i)
@@ -196,25 +202,30 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             edges.emplace_back(std::vector<Point2f>(), std::vector<float>(), std::vector<float>());
     }
     std::vector<detail::ImageLines> lines(n);
-    for (size_t i = 0; i < n; ++i)
-    {
-        ImageData& d = data[i];
-        lines[i].edges = &edges[i];
-        if (d.points.empty())
-            continue;
-        // Every image voted on the same grid: the joint p0 is one of its values.
-        std::vector<HoughLine> atP0 = d.hough.lines;
-        for (size_t k = 0; k < d.hough.pValues.size(); ++k)
-            if (std::abs(d.hough.pValues[k] - p0) < 1e-9 && k < d.linesAtP.size())
-                atP0 = d.linesAtP[k];
-        lines[i].lines = detail::associate(edges[i], model0, atP0, params);
-    }
+    auto associateAtP0 = [&]() {
+        const DivisionModel model0 =
+            DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
+        size_t total = 0;
+        for (size_t i = 0; i < n; ++i)
+        {
+            ImageData& d = data[i];
+            lines[i].edges = &edges[i];
+            lines[i].lines.clear();
+            if (d.points.empty())
+                continue;
+            // Every image voted on the same grid: the joint p0 is one of its values.
+            std::vector<HoughLine> atP0 = d.hough.lines;
+            for (size_t k = 0; k < d.hough.pValues.size(); ++k)
+                if (std::abs(d.hough.pValues[k] - p0) < 1e-9 && k < d.linesAtP.size())
+                    atP0 = d.linesAtP[k];
+            lines[i].lines = detail::associate(edges[i], model0, atP0, params);
+            total += lines[i].lines.size();
+        }
+        if (total == 0)
+            detail::throwNoLinesFound("no image has a line with enough aligned edge points to stand out from chance");
+    };
+    associateAtP0();
     joint.timings.association = detail::nowMs() - t;
-    size_t total = 0;
-    for (const detail::ImageLines& im : lines)
-        total += im.lines.size();
-    if (total == 0)
-        detail::throwNoLinesFound("no image has a line with enough aligned edge points to stand out from chance");
 
     // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
     t = detail::nowMs();
@@ -224,10 +235,23 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     determined (measured, doc/accuracy.md: 8 photos of the action camera 0.90 -> 0.77 px, rendered
     full-frame fisheyes 2.3-3 floors -> 0.3-0.5). One image is the estimate of that image. */
     detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                     params, searchRadius, n > 1);
+                                                     params, searchRadius, n > 1, true);
+    if (std::isfinite(out.searchFurtherTo))
+    {   // the lines want a p beyond the searched range: search up to there, and start again, as
+        // estimateDivisionModel does (detail::extendSearchTo)
+        EstimationParams chunk;
+        if (detail::searchChunkUpTo(joint.pValues, out.searchFurtherTo, params, chunk))
+            addChunk(chunk);
+        searchOn();
+        joint.p0 = p0;
+        associateAtP0();
+        out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), params,
+                                   searchRadius, n > 1, false);
+    }
     out.imageCircleRadius = circle;
     joint.timings.refine = detail::nowMs() - t;
     const DivisionModel& model = out.chosen.model;
+    const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
     for (size_t i = 0; i < n; ++i)
     {
         EstimationReport& r = report.images[i];

@@ -36,10 +36,9 @@ void throwNoLinesFound(const char* why)
 
 namespace {
 
-//! A refined p this close to the fold -0.5, or this far above the searched range, means the lines
-//! were not lines (edges that no admissible model straightens: a circle, a fisheye frame's border).
+//! A refined p this close to the fold -0.5, or kBeyondSearchedP above the searched range, means the
+//! lines were not lines (edges that no admissible model straightens: a circle, a fisheye frame's border).
 const double kFoldMargin = 0.01;
-const double kBeyondRange = 1.0;
 //! A line whose residual is this many times the median one is inconsistent (dropInconsistentLines).
 const double kOutlierFactor = 4.0;
 //! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
@@ -433,7 +432,8 @@ void refitAt(std::vector<DetectedLine>& lines, const DivisionModel& model)
 } // namespace
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius, bool extendStrongBarrel)
+                           const EstimationParams& params, double searchRadius, bool extendStrongBarrel,
+                           bool searchFurther)
 {
     Stage3Outcome out;
     out.imageSize = size;
@@ -529,8 +529,20 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     // A refinement may go past the searched range (the grid's best lies within a step of the
     // lines' p only when the curve has a sharp peak; a fisheye's flat top can sit a whole p lower):
     // the range's own end is the bound only once it reached the largest p searched at all.
-    if (refined.p < kFoldMargin - 0.5 || refined.p > std::max(pSearched[1], kMaxSearchedP) + kBeyondRange ||
-        std::abs(refined.p - p0) > maxShift)
+    const bool ranAway = refined.p < kFoldMargin - 0.5 ||
+                         refined.p > std::max(pSearched[1], kMaxSearchedP) + kBeyondSearchedP ||
+                         std::abs(refined.p - p0) > maxShift;
+    /* Past the end of a range that could still grow: the lines want a stronger lens than the Hough
+    stage looked at, as when its best p lies at the range's end (nextSearchChunk). The caller may
+    search that far and start again (a full-frame fisheye of 180 degrees: p0 5.9 in [0, 6], the
+    lines' p 12; searched to 13, p0 8.7 and p 9.8). */
+    if (ranAway && searchFurther && refined.p > pSearched[1] && pSearched[1] < kMaxSearchedP - 1e-9 &&
+        refined.p <= kMaxSearchedP + kBeyondSearchedP)
+    {
+        out.searchFurtherTo = refined.p;
+        return out;
+    }
+    if (ranAway)
         CV_Error_(Error::StsObjectNotFound,
                   ("no lines found: the detected edges are not straight lines under one distortion (the refinement "
                    "ran away from the Hough estimate p0 = %.2f to p = %.3f, past the searched range [%.2f, %.2f] or "

@@ -62,6 +62,9 @@ struct Stage3Outcome
     //! the extended model was chosen by the rule for strong barrel lenses (not asked for), or that
     //! rule fitted one and kept the one-parameter model
     bool automaticModel = false;
+    //! with searchFurther: the p beyond the searched range the refinement went to (NaN: it did not);
+    //! the rest of the outcome is then unset
+    double searchFurtherTo = std::numeric_limits<double>::quiet_NaN();
     std::vector<String> warnings;
 };
 
@@ -73,10 +76,12 @@ lines are not straight lines under one distortion. With @p extendStrongBarrel (t
 with the one-parameter model asked for and Ceres there), a lens with kappa <= kStrongBarrelKappa is
 fitted with k2 and the centre as well, which are kept when they are determined (corner uncertainty
 at most kMaxExtendedCornerStd) and the fit does not run off; Stage3Outcome::automaticModel says
-the rule ran. */
+the rule ran. With @p searchFurther, a refinement that runs past the end of a searched range that
+could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
+"no lines found": the caller searches up to there and calls again. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
                            const EstimationParams& params, double searchRadius = 0,
-                           bool extendStrongBarrel = false);
+                           bool extendStrongBarrel = false, bool searchFurther = false);
 
 /** Fills @p report from stage 3's outcome: the model's fields (p, k1, E, lines' counts, which
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).

@@ -127,6 +127,31 @@ TEST(CircularFisheye, EstimateInTheDiscReportsKappaAndNoP)
     EXPECT_LT(corrected, 0.15 * raw) << "pattern: " << raw << " px raw, " << corrected << " px corrected";
 }
 
+TEST(CircularFisheye, AFullFrameFisheyeOf180DegreesIsSearchedFarEnough)
+{
+    // 180 degrees across the diagonal, no surround: the Hough stage's best p lies inside its range
+    // (p0 5.9 in [0, 6]) while the lines want p = 12 (kappa -0.92). That was "no lines found" (the
+    // runaway rule); the estimate now searches up to where the refinement went and starts again.
+    FisheyeRoomParams fp;
+    fp.halfFovDeg = 90;
+    fp.circleFraction = 1.0;
+    fp.seed = 0;
+    const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
+    EstimationReport r;
+    const DivisionModel m = estimateDivisionModel(photo.image, EstimationParams(), &r);
+    EXPECT_TRUE(r.linesFound);
+    EXPECT_EQ(r.imageCircleRadius, 0.0); // no black surround: not a circular fisheye
+    EXPECT_GT(r.pValues.back(), 6.0 + 1e-9);
+    EXPECT_GT(r.p, 6.0);
+    EXPECT_LT(r.kappa, -0.85);
+    EXPECT_TRUE(std::isfinite(m.k1));
+    // One image in the joint estimate is the same estimate.
+    JointEstimationReport jr;
+    const DivisionModel j = estimateDivisionModelJoint(std::vector<Mat>{ photo.image }, EstimationParams(), &jr);
+    EXPECT_NEAR(j.k1, m.k1, 1e-9 * std::abs(m.k1));
+    EXPECT_EQ(jr.joint.p0, r.p0);
+}
+
 TEST(CircularFisheye, SingularRadiusAndP)
 {
     EXPECT_DOUBLE_EQ(singularRadius(DivisionModel(-1e-6, Point2d(0, 0))), 1000.0);
