@@ -224,21 +224,28 @@ namespace {
 an equidistant lens of 190 degrees (r = f theta, no division model), its image circle at 0.72 of
 the half diagonal, cut by the frame's top and bottom; its best one-parameter division model has
 its singular circle inside the frame (kappa = -2.08), so no p expresses it. Written once per run. */
-const std::string& fisheyeRoomSet()
+/** Renders @p count photos of @p params into a folder named after @p tag (and this process) in the
+temporary directory, removed when the tests end. */
+std::string writeRenderedSet(const std::string& tag, const ld::FisheyeRoomParams& params, int count)
 {
-    static const std::string dir = [] {
-        const std::filesystem::path d =
-            std::filesystem::temp_directory_path() / ("ld_fisheye_room_" + std::to_string((long)getpid()));
-        std::filesystem::create_directories(d);
-        ld::writeFisheyeRoomSet(d.string(), ld::FisheyeRoomParams(), 8);
+    static std::vector<std::filesystem::path> written;
+    const std::filesystem::path d =
+        std::filesystem::temp_directory_path() / ("ld_" + tag + "_" + std::to_string((long)getpid()));
+    std::filesystem::create_directories(d);
+    ld::writeFisheyeRoomSet(d.string(), params, count);
+    if (written.empty())
         std::atexit([] {
             std::error_code ec;
-            std::filesystem::remove_all(std::filesystem::temp_directory_path() /
-                                            ("ld_fisheye_room_" + std::to_string((long)getpid())),
-                                        ec);
+            for (const std::filesystem::path& w : written)
+                std::filesystem::remove_all(w, ec);
         });
-        return d.string();
-    }();
+    written.push_back(d);
+    return d.string();
+}
+
+const std::string& fisheyeRoomSet()
+{
+    static const std::string dir = writeRenderedSet("fisheye_room", ld::FisheyeRoomParams(), 8);
     return dir;
 }
 
@@ -279,20 +286,10 @@ diagonal, so 144 degrees across the diagonal and no black surround). Written onc
 const std::string& fullFrameFisheyeSet()
 {
     static const std::string dir = [] {
-        const std::filesystem::path d =
-            std::filesystem::temp_directory_path() / ("ld_full_frame_fisheye_" + std::to_string((long)getpid()));
-        std::filesystem::create_directories(d);
         ld::FisheyeRoomParams params;
         params.halfFovDeg = 90;
         params.circleFraction = 1.25;
-        ld::writeFisheyeRoomSet(d.string(), params, 6);
-        std::atexit([] {
-            std::error_code ec;
-            std::filesystem::remove_all(std::filesystem::temp_directory_path() /
-                                            ("ld_full_frame_fisheye_" + std::to_string((long)getpid())),
-                                        ec);
-        });
-        return d.string();
+        return writeRenderedSet("full_frame_fisheye", params, 6);
     }();
     return dir;
 }
