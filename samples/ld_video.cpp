@@ -464,13 +464,19 @@ int main(int argc, char** argv)
     if (!o.quiet)
     {
         if (o.applyModel.empty())
-            std::fprintf(stderr, "%s: %s (p0 = %.2f) from %zu frames, %d lines, %s; %d frames corrected "
+            std::fprintf(stderr, "%s: %s%s (p0 = %.2f) from %zu frames, %d lines, %s; %d frames corrected "
                                  "into %s (%.1f ms per frame)\n",
                          o.input.c_str(),
                          (std::isfinite(p) ? format("p = %.4f +- %.4f", p, report.joint.pStd)
                                            : format("kappa = %.4f +- %.4f (no p: a circular fisheye)",
                                                     report.joint.kappa, report.joint.kappaStd))
                              .c_str(),
+                         report.joint.fittedModel == ld::MODEL_K1K2_CENTER
+                             ? format(", k2 = %.6g, centre (%.1f, %.1f) (k1k2-center)", model.k2, model.center.x,
+                                      model.center.y).c_str()
+                         : report.joint.fittedModel == ld::MODEL_K1_CENTER
+                             ? format(", centre (%.1f, %.1f) (k1-center)", model.center.x, model.center.y).c_str()
+                             : "",
                          report.joint.p0, report.images.size(),
                          report.joint.numLines, report.joint.reliable ? "reliable" : "UNRELIABLE (see the warnings)",
                          written, o.output.c_str(), correctMs / std::max(1, written));
