@@ -8,7 +8,7 @@ add_executable(ld_correct ld_correct.cpp
   cli_input_result.hpp cli_process_image.cpp cli_process_image.hpp
   cli_batch_run.cpp cli_batch_run.hpp cli_joint_estimate.cpp cli_joint_estimate.hpp
   cli_camera_cache.cpp cli_camera_cache.hpp cli_model_export.cpp cli_model_export.hpp
-  cli_report.hpp cli_report_json.cpp cli_report_summary.cpp
+  cli_report.hpp cli_report_json.cpp cli_report_summary.cpp cli_model_text.cpp cli_model_text.hpp
   cli_output.cpp cli_output.hpp cli_demo.cpp cli_demo.hpp)
 target_link_libraries(ld_correct PRIVATE ld ld_synthetic opencv_imgcodecs)  # ld_synthetic: --demo
 install(TARGETS ld_correct RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -38,7 +38,7 @@ set(LD_HAVE_EXIV2 ${LD_HAVE_EXIV2} PARENT_SCOPE)
 # ld_video needs videoio (libopencv-dev has it; a minimal OpenCV may not).
 find_package(OpenCV 4 QUIET COMPONENTS videoio)
 if(TARGET opencv_videoio)
-  add_executable(ld_video ld_video.cpp cli_options.cpp cli_options.hpp)
+  add_executable(ld_video ld_video.cpp cli_options.cpp cli_options.hpp cli_model_text.cpp cli_model_text.hpp)
   target_link_libraries(ld_video PRIVATE ld ld_synthetic opencv_videoio opencv_imgproc)  # ld_synthetic: --demo
   install(TARGETS ld_video RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 else()

@@ -1,5 +1,6 @@
 // ld_correct's summary on stderr: one line per input and its warnings (see cli_report.hpp).
 #include "cli_report.hpp"
+#include "cli_model_text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -16,17 +17,6 @@ std::string lensFigure(const ld::EstimationReport& rep)
     if (std::isfinite(rep.p))
         return cv::format("p = %.4f +- %.4f", rep.p, rep.pStd);
     return cv::format("kappa = %.4f +- %.4f (no p: the singular circle lies inside the frame)", rep.kappa, rep.kappaStd);
-}
-
-//! "k1 = ..." and, for the extended models, k2 and the centre with the model's name.
-std::string modelFigure(const ld::DivisionModel& m, int fittedModel)
-{
-    if (fittedModel == ld::MODEL_K1)
-        return cv::format("k1 = %.6g", m.k1);
-    const std::string centre = cv::format("centre (%.1f, %.1f)", m.center.x, m.center.y);
-    if (fittedModel == ld::MODEL_K1_CENTER)
-        return cv::format("k1 = %.6g, %s (k1-center)", m.k1, centre.c_str());
-    return cv::format("k1 = %.6g, k2 = %.6g, %s (k1k2-center)", m.k1, m.k2, centre.c_str());
 }
 
 } // namespace

@@ -5,6 +5,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ld.hpp>
+#include "cli_model_text.hpp"
 #include "cli_options.hpp"
 #include "synthetic_scene.hpp"  // --demo renders the test scene renderer's facades
 #include <opencv2/videoio.hpp>
@@ -471,12 +472,9 @@ int main(int argc, char** argv)
                                            : format("kappa = %.4f +- %.4f (no p: a circular fisheye)",
                                                     report.joint.kappa, report.joint.kappaStd))
                              .c_str(),
-                         report.joint.fittedModel == ld::MODEL_K1K2_CENTER
-                             ? format(", k2 = %.6g, centre (%.1f, %.1f) (k1k2-center)", model.k2, model.center.x,
-                                      model.center.y).c_str()
-                         : report.joint.fittedModel == ld::MODEL_K1_CENTER
-                             ? format(", centre (%.1f, %.1f) (k1-center)", model.center.x, model.center.y).c_str()
-                             : "",
+                         report.joint.fittedModel == ld::MODEL_K1
+                             ? ""
+                             : (", " + ld_cli::modelFigure(model, report.joint.fittedModel)).c_str(),
                          report.joint.p0, report.images.size(),
                          report.joint.numLines, report.joint.reliable ? "reliable" : "UNRELIABLE (see the warnings)",
                          written, o.output.c_str(), correctMs / std::max(1, written));
