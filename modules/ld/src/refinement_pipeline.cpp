@@ -44,8 +44,10 @@ const double kOutlierFactor = 4.0;
 //! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
 const double kStraightEnough = 0.02;
 //! The extended models' rounds stop when no unknown moves more than this, in the normalised units
-//! of refineDivisionModelCeres (k1 R^2, k2 R^4, centre / R: 1e-5 is 0.005 px of centre at R = 500).
-const double kExtendedTolerance = 1e-5;
+//! of refineDivisionModelCeres (k1 R^2, k2 R^4, centre / R: 1e-4 is 0.05 px of centre at R = 500,
+//! and a change of k1 R^2 or k2 R^4 by 1e-4 moves the corner by 0.05 px: a twentieth of the
+//! verdict's 1 px bound on a model's uncertainty, under the edge points' own noise).
+const double kExtendedTolerance = 1e-4;
 /** A free centre farther than this fraction of r_max from the image centre is not accepted. The
 optical axis of a camera's lens meets its sensor within a few percent of the frame of the centre
 (calibrations of phones, action and machine-vision cameras: under 5 %); a fitted centre far beyond
@@ -577,6 +579,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             return !std::isfinite(m.k1) || cv::norm(m.center - center) / rMax > kMaxCentreShift ||
                    !m.isOneToOne(radiusAbout(m.center));
         };
+        DivisionModel twoRoundsAgo = model;
         for (int round = 0; round <= kMaxAssociationRounds; ++round)
         {
             std::vector<DetectedLine> current = pooled(ext);
@@ -595,8 +598,12 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             if (runsOff(res.model))
                 break;
             const double change = modelChange(model, res.model, rMax);
+            // The association can alternate between two sets of points whose models differ by
+            // more than the tolerance; back where it was two rounds ago, it has settled on that pair.
+            const bool cycled = round > 1 && modelChange(twoRoundsAgo, res.model, rMax) <= kExtendedTolerance;
+            twoRoundsAgo = model;
             model = res.model;
-            if (round > 0 && change <= kExtendedTolerance)
+            if ((round > 0 && change <= kExtendedTolerance) || cycled)
             {
                 settled = true;
                 break;
