@@ -33,7 +33,10 @@ const char* kUsage =
     "used, ld estimates the division model with its default parameters and the figures of the\n"
     "set's README are printed: whole-image error (px), pattern straightness before and after\n"
     "(RMS px), and per set the median and worst error, the floor (best one-parameter division\n"
-    "model about the image centre) and the error with no correction.\n"
+    "model about the image centre) and the error with no correction. Two columns tell an estimate's\n"
+    "error from the truth's and the board's: 'truth', the pattern's straightness after the truth's\n"
+    "own correction (above 'raw': the truth is not exact in that photo), and 'board_p', the p that\n"
+    "makes the photo's own pattern straightest (what the chessboard alone says where it lies).\n"
     "\n"
     "  --limit N   the first N used photos of each set (default: all)\n"
     "  --joint     also one joint estimate (estimateDivisionModelJoint) over those photos\n"
@@ -125,8 +128,9 @@ int evaluateSet(const std::string& dir, const Options& o)
     std::printf("\n== %s (%dx%d): floor %.2f px (kappa %.3f, p %.3f), no correction %.2f px\n", truth.name.c_str(),
                 truth.imageSize.width, truth.imageSize.height, floor.error.rmsPx, kappaOf(floor.model, truth.imageSize),
                 floor.model.pForImage(truth.imageSize), none.rmsPx);
-    std::printf("%-28s %5s %6s %7s %5s %6s %5s %15s %6s %6s %5s %5s %5s %s\n", "photo", "p0", "p", "kappa", "lines",
-                "error", "valid", "straight raw>ld", "p_std", "corner", "agree", "reach", "peak", "reliable");
+    std::printf("%-28s %5s %6s %7s %5s %6s %5s %15s %5s %7s %6s %6s %5s %5s %5s %s\n", "photo", "p0", "p", "kappa",
+                "lines", "error", "valid", "straight raw>ld", "truth", "board_p", "p_std", "corner", "agree", "reach",
+                "peak", "reliable");
     ld::EstimationParams params;
     params.model = o.model;
     std::vector<double> errors;
@@ -153,6 +157,8 @@ int evaluateSet(const std::string& dir, const Options& o)
             const ld::DivisionModel model = ld::estimateDivisionModel(img, params, &report);
             const ModelError e = wholeImageError(truth, model);
             const Straightness s = patternStraightness(photo, model);
+            const double truthStraight = patternStraightness(photo, truth).correctedRms;
+            const double boardKappa = patternKappa(photo, img.size());
             errors.push_back(e.rmsPx);
             flagged.push_back(!report.reliable);
             std::string notes = report.reliable ? "yes" : "no:";
@@ -160,9 +166,11 @@ int evaluateSet(const std::string& dir, const Options& o)
                 for (const String& w : report.warnings)
                     if (w.rfind("unreliable: ", 0) == 0)
                         notes += " " + w.substr(12, 20) + "...;";
-            std::printf("%-28s %5.2f %6.3f %7.3f %5d %6.2f %4.0f%% %6.2f > %6.2f %6.3f %6.2f %5.1f %5.2f %5.2f %s\n",
+            std::printf("%-28s %5.2f %6.3f %7.3f %5d %6.2f %4.0f%% %6.2f > %6.2f %5.2f %7.3f %6.3f %6.2f %5.1f %5.2f %5.2f "
+                        "%s\n",
                         photo.file.substr(0, 28).c_str(), report.p0, report.p, kappaOf(model, img.size()),
-                        report.numLines, e.rmsPx, 100 * e.validFraction, s.rawRms, s.correctedRms, report.pStd,
+                        report.numLines, e.rmsPx, 100 * e.validFraction, s.rawRms, s.correctedRms, truthStraight,
+                        -boardKappa / (1 + boardKappa), report.pStd,
                         report.cornerStd, report.evidence.lineAgreement, report.evidence.reach,
                         report.evidence.peakProminence, notes.c_str());
             if (std::getenv("LD_EVAL_SPREAD"))

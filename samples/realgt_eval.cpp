@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <regex>
 #include <sstream>
 #include <limits>
@@ -310,31 +311,42 @@ void tlsResidual(const std::vector<Point2d>& pts, double& sumSq, double& extent)
 
 } // namespace
 
-Straightness patternStraightness(const Photo& photo, const ld::DivisionModel& model)
+namespace {
+
+//! Figure 3 with any correction: @p correct maps the photo's corners (all at once) to corrected ones.
+Straightness straightnessWith(const Photo& photo,
+                              const std::function<std::vector<Point2d>(const std::vector<Point2d>&)>& correct)
 {
     Straightness s;
     if (photo.cols < 2 || photo.corners.size() < 2 * (size_t)photo.cols || photo.corners.size() % photo.cols)
         return s;
     const int cols = photo.cols, rows = (int)photo.corners.size() / cols;
-    std::vector<std::vector<Point2d>> lines;
+    const std::vector<Point2d> corrected = correct(photo.corners);
+    std::vector<std::vector<int>> lines;
     for (int r = 0; r < rows; ++r)
-        lines.emplace_back(photo.corners.begin() + r * cols, photo.corners.begin() + (r + 1) * cols);
+    {
+        lines.emplace_back();
+        for (int c = 0; c < cols; ++c)
+            lines.back().push_back(r * cols + c);
+    }
     for (int c = 0; c < cols; ++c)
     {
-        std::vector<Point2d> col;
+        lines.emplace_back();
         for (int r = 0; r < rows; ++r)
-            col.push_back(photo.corners[r * cols + c]);
-        lines.push_back(col);
+            lines.back().push_back(r * cols + c);
     }
     double rawSq = 0, corrSq = 0;
     size_t n = 0;
-    for (const std::vector<Point2d>& raw : lines)
+    for (const std::vector<int>& line : lines)
     {
-        if (raw.size() < 3)
+        if (line.size() < 3)
             continue;
-        std::vector<Point2d> corr;
-        for (const Point2d& p : raw)
-            corr.push_back(model.undistortPoint(p));
+        std::vector<Point2d> raw, corr;
+        for (int i : line)
+        {
+            raw.push_back(photo.corners[i]);
+            corr.push_back(corrected[i]);
+        }
         double sq, ext, csq, cext;
         tlsResidual(raw, sq, ext);
         tlsResidual(corr, csq, cext);
@@ -349,6 +361,61 @@ Straightness patternStraightness(const Photo& photo, const ld::DivisionModel& mo
         s.correctedRms = std::sqrt(corrSq / n);
     }
     return s;
+}
+
+} // namespace
+
+Straightness patternStraightness(const Photo& photo, const ld::DivisionModel& model)
+{
+    return straightnessWith(photo, [&](const std::vector<Point2d>& pts) {
+        std::vector<Point2d> out;
+        for (const Point2d& q : pts)
+            out.push_back(model.undistortPoint(q));
+        return out;
+    });
+}
+
+Straightness patternStraightness(const Photo& photo, const TruthSet& truth)
+{
+    return straightnessWith(photo, [&](const std::vector<Point2d>& pts) { return truth.undistort(pts); });
+}
+
+double patternKappa(const Photo& photo, Size imageSize)
+{
+    const Point2d c = ld::imageCenter(imageSize);
+    const double R = ld::maxRadius(imageSize, c);
+    auto cost = [&](double kappa) {
+        const ld::DivisionModel m(kappa / (R * R), c);
+        // the corners must stay inside the model's singular circle
+        for (const Point2d& q : photo.corners)
+            if (1.0 + m.k1 * (q - c).dot(q - c) <= 0.02 || norm(q - c) >= m.monotonicRadius())
+                return std::numeric_limits<double>::infinity();
+        return patternStraightness(photo, m).correctedRms;
+    };
+    // A scan over kappa in [-0.98, 0.5] (p from -0.33 to 49: pincushion to a full-frame fisheye),
+    // then a golden-section search in the best step.
+    const double step = 0.005;
+    double best = 0, bestCost = cost(0);
+    for (double kappa = -0.98; kappa <= 0.5; kappa += step)
+    {
+        const double v = cost(kappa);
+        if (v < bestCost)
+        {
+            bestCost = v;
+            best = kappa;
+        }
+    }
+    double a = best - step, b = best + step;
+    const double phi = (std::sqrt(5.0) - 1) / 2;
+    for (int it = 0; it < 30; ++it)
+    {
+        const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+        if (cost(x1) < cost(x2))
+            b = x2;
+        else
+            a = x1;
+    }
+    return cost((a + b) / 2) < bestCost ? (a + b) / 2 : best;
 }
 
 double median(std::vector<double> v)

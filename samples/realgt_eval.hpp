@@ -82,6 +82,15 @@ struct Straightness
     double removed() const { return rawRms > 0 ? 1.0 - correctedRms / rawRms : 0.0; }
 };
 Straightness patternStraightness(const Photo& photo, const cv::ld::DivisionModel& model);
+//! Figure 3 with the truth's own correction: how straight the calibration makes this photo's
+//! pattern (a truth that leaves it less straight than the raw corners is not exact there).
+Straightness patternStraightness(const Photo& photo, const TruthSet& truth);
+
+/** The kappa = k1 r_max^2 about the image centre whose one-parameter division model makes this
+photo's own pattern straightest (figure 3 minimised): what the chessboard alone says about the
+distortion where it lies. An estimate from lines that agrees with it, but not with the truth,
+reads the photo correctly: the board bends, or the lens is no one-parameter model there. */
+double patternKappa(const Photo& photo, cv::Size imageSize);
 
 //! Median of a list (the mean of the two middle values for an even count); NaN when empty.
 double median(std::vector<double> v);
