@@ -1,5 +1,5 @@
 // Edges of the frame are not edges of the scene (issue: real lenses): a car camera's one-pixel
-// dark border and letterbox bars must not pull the estimate to p = 0.
+// dark border, letterbox bars and an overlaid caption must not pull the estimate to p = 0.
 #include "test_precomp.hpp"
 #include "precomp.hpp"
 #include "synthetic_scene.hpp"
@@ -104,6 +104,44 @@ TEST(FrameEdges, LetterboxBarsAreNotLines)
         for (const Point2f& q : l.points)
             onBar &= std::abs(q.y - (bar - 0.5f)) < 8 || std::abs(q.y - (img.rows - bar - 0.5f)) < 8;
         EXPECT_FALSE(onBar) << "a line along a letterbox bar";
+    }
+}
+
+TEST(FrameEdges, OverlaidTextIsNotALine)
+{
+    /* A dashcam's or CCTV camera's caption is drawn after the lens: its strokes are straight at
+    p = 0 and the tops and feet of its characters line up, so at a mild distortion, where the
+    caption's row is nearly straight under the true model too, it could pass for a line and pull
+    p towards 0. Its strokes are short and its aligned runs broken by the gaps between characters,
+    which the association's significance test does not take for a line. */
+    for (int seed : { 1, 2, 3 })
+    {
+        DivisionModel truth;
+        SyntheticSceneParams sp(SCENE_FACADE, Size(1280, 720), 0.3, 2.0, seed);
+        sp.jpegQuality = 90;
+        Mat img = renderDistortedScene(sp, truth);
+        std::vector<Rect> boxes;
+        auto caption = [&](const std::string& text, Point origin) {
+            int baseline = 0;
+            const Size t = getTextSize(text, FONT_HERSHEY_SIMPLEX, 1.5, 7, &baseline);
+            putText(img, text, origin, FONT_HERSHEY_SIMPLEX, 1.5, Scalar::all(0), 7, LINE_AA);
+            putText(img, text, origin, FONT_HERSHEY_SIMPLEX, 1.5, Scalar::all(255), 4, LINE_AA);
+            boxes.emplace_back(origin.x - 4, origin.y - t.height - 4, t.width + 8, t.height + baseline + 8);
+        };
+        caption("2026-12-20  16:45:12", Point(12, 50));
+        caption("CAM 01  FRONT  62 km/h", Point(img.cols / 2, img.rows - 16));
+        EstimationReport r;
+        estimateDivisionModel(img, EstimationParams(), &r);
+        EXPECT_NEAR(r.p, 0.3, 0.02) << "seed " << seed;
+        for (const DetectedLine& l : r.lines)
+        {
+            size_t inside = 0;
+            for (const Point2f& q : l.points)
+                for (const Rect& b : boxes)
+                    inside += b.contains(Point(cvRound(q.x), cvRound(q.y)));
+            EXPECT_LT(2 * inside, l.points.size()) << "seed " << seed << ": a line of " << l.points.size()
+                                                   << " points on the caption";
+        }
     }
 }
 
