@@ -1,9 +1,11 @@
 // Edges of the frame are not edges of the scene (issue: real lenses): a car camera's one-pixel
-// dark border, letterbox bars and an overlaid caption must not pull the estimate to p = 0.
+// dark border, letterbox bars, an overlaid caption, interlacing and JPEG blocks must not pull the
+// estimate to p = 0.
 #include "test_precomp.hpp"
 #include "precomp.hpp"
 #include "synthetic_scene.hpp"
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace opencv_test {
@@ -142,6 +144,34 @@ TEST(FrameEdges, OverlaidTextIsNotALine)
             EXPECT_LT(2 * inside, l.points.size()) << "seed " << seed << ": a line of " << l.points.size()
                                                    << " points on the caption";
         }
+    }
+}
+
+TEST(FrameEdges, InterlacedAndBlockyFramesKeepTheirP)
+{
+    /* A CCTV frame: the two fields of an interlaced camera a few pixels apart (a pan), then heavy
+    JPEG. The combing teeth line up along each row and the 8 x 8 block borders along the grid, all
+    straight at p = 0; neither may stand in for the scene's lines (Canny's smoothing over
+    2 sigma = 4 rows merges the fields, and block borders are too weak and short to be voted). */
+    for (double p : { 0.3, 0.8 })
+    {
+        DivisionModel truth;
+        SyntheticSceneParams sp(SCENE_FACADE, Size(1920, 1080), p, 3.0, 2);
+        const Mat frame = renderDistortedScene(sp, truth);
+        Mat combed = frame.clone();
+        const Mat shift = (Mat_<double>(2, 3) << 1, 0, 4, 0, 1, 0);
+        for (int y = 1; y < frame.rows; y += 2)
+        {
+            Mat row;
+            warpAffine(frame.row(y), row, shift, frame.row(y).size(), INTER_LINEAR, BORDER_REPLICATE);
+            row.copyTo(combed.row(y));
+        }
+        std::vector<uchar> jpeg;
+        imencode(".jpg", combed, jpeg, { IMWRITE_JPEG_QUALITY, 12 });
+        const Mat img = imdecode(jpeg, IMREAD_UNCHANGED);
+        EstimationReport r;
+        estimateDivisionModel(img, EstimationParams(), &r);
+        EXPECT_NEAR(r.p, p, 0.01);
     }
 }
 
