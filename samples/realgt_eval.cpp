@@ -100,6 +100,34 @@ GridTruth gridTruth(const TruthSet& t)
     return g;
 }
 
+/** The kappa in [lo, hi) that minimises @p cost: a scan in steps of @p step (the figures have
+local minima where points leave a model's valid disc), then a golden-section search in the best
+step; 0 when nothing beats it. */
+double minimiseOverKappa(const std::function<double(double)>& cost, double lo, double hi, double step)
+{
+    double best = 0, bestCost = cost(0);
+    for (double kappa = lo; kappa < hi; kappa += step)
+    {
+        const double v = cost(kappa);
+        if (v < bestCost)
+        {
+            bestCost = v;
+            best = kappa;
+        }
+    }
+    double a = best - step, b = best + step;
+    const double phi = (std::sqrt(5.0) - 1) / 2;
+    for (int it = 0; it < 40; ++it)
+    {
+        const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
+        if (cost(x1) < cost(x2))
+            b = x2;
+        else
+            a = x1;
+    }
+    return cost((a + b) / 2) < bestCost ? (a + b) / 2 : best;
+}
+
 ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
 {
     ModelError e;
@@ -255,30 +283,8 @@ Floor divisionFloor(const TruthSet& truth, double minValid)
         return e.validFraction >= minValid ? e.rmsPx : std::numeric_limits<double>::infinity();
     };
     // kappa = k1 r_max^2 over [-4, 1): from pincushion through every barrel to a singular circle at
-    // half r_max. A scan (the figure has local minima where points leave the valid disc), then a
-    // golden-section search in the best step.
-    double best = 0, bestCost = cost(0);
-    const double step = 0.01;
-    for (double kappa = -4.0; kappa < 1.0; kappa += step)
-    {
-        const double v = cost(kappa);
-        if (v < bestCost)
-        {
-            bestCost = v;
-            best = kappa;
-        }
-    }
-    double a = best - step, b = best + step;
-    const double phi = (std::sqrt(5.0) - 1) / 2;
-    for (int it = 0; it < 40; ++it)
-    {
-        const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-        if (cost(x1) < cost(x2))
-            b = x2;
-        else
-            a = x1;
-    }
-    const double kappa = cost((a + b) / 2) < bestCost ? (a + b) / 2 : best;
+    // half r_max.
+    const double kappa = minimiseOverKappa(cost, -4.0, 1.0, 0.01);
     Floor f;
     f.model = at(kappa);
     f.error = errorOnGrid(g, f.model);
@@ -392,30 +398,8 @@ double patternKappa(const Photo& photo, Size imageSize)
                 return std::numeric_limits<double>::infinity();
         return patternStraightness(photo, m).correctedRms;
     };
-    // A scan over kappa in [-0.98, 0.5] (p from -0.33 to 49: pincushion to a full-frame fisheye),
-    // then a golden-section search in the best step.
-    const double step = 0.005;
-    double best = 0, bestCost = cost(0);
-    for (double kappa = -0.98; kappa <= 0.5; kappa += step)
-    {
-        const double v = cost(kappa);
-        if (v < bestCost)
-        {
-            bestCost = v;
-            best = kappa;
-        }
-    }
-    double a = best - step, b = best + step;
-    const double phi = (std::sqrt(5.0) - 1) / 2;
-    for (int it = 0; it < 30; ++it)
-    {
-        const double x1 = b - phi * (b - a), x2 = a + phi * (b - a);
-        if (cost(x1) < cost(x2))
-            b = x2;
-        else
-            a = x1;
-    }
-    return cost((a + b) / 2) < bestCost ? (a + b) / 2 : best;
+    // kappa in [-0.98, 0.5): p from -0.33 to 49, pincushion to a full-frame fisheye
+    return minimiseOverKappa(cost, -0.98, 0.5, 0.005);
 }
 
 double median(std::vector<double> v)
