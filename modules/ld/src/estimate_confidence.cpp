@@ -2,6 +2,7 @@
 // verdict with its reasons (doc/confidence.md). Stage 3 (refinement_pipeline.cpp) computes the
 // standard deviation of p; this file turns the outcome into the report a user reads.
 #include "refinement_pipeline.hpp"
+#include "improved_hough.hpp"
 
 namespace cv {
 namespace ld {
@@ -138,6 +139,25 @@ String imageCircleNote(const EstimationReport& report, const DivisionModel& mode
     else
         note += "; a one-parameter model cannot follow a fisheye's projection out to its rim: --joint over several "
                 "photos brings it closer (doc/accuracy.md)";
+    return note;
+}
+
+String inscribedDiscNote(const EstimationReport& report, const DivisionModel& model)
+{
+    String note = format("full-frame fisheye beyond the reach of p: over the whole frame the lines wanted more "
+                         "distortion than p = %.0f expresses (the singular circle of the best division model lies "
+                         "inside the frame's corners), so the model was estimated from the lines inside the frame's "
+                         "inscribed disc (%.0f px from the centre), and p0 and the Hough curve are p about that radius; "
+                         "kappa = k1 r_max^2 = %.4g",
+                         kMaxSearchedP, report.searchRadius, report.kappa);
+    const double horizon = singularRadius(model);
+    if (std::isfinite(horizon) && horizon <= maxRadius(report.imageSize, model.center))
+        note += format("; the model's singular circle (the horizon) lies %.0f px from the centre, so the correction "
+                       "is defined inside that circle: the corrected image shows a field of view (ld_correct --fov, "
+                       "default %.0f degrees)",
+                       horizon, kDefaultFovDeg);
+    if (model.k2 != 0.0)
+        note += "; k2 and the centre were fitted too (model k1k2-center)";
     return note;
 }
 

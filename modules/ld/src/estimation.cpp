@@ -43,84 +43,131 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     // of the disc of kImageCircleDisc of it and measures p about the disc's radius, where the lens
     // has a p even when its singular circle lies inside the frame (frame_edges.cpp says why).
     const double circle = detail::imageCircleRadius(image, params.cannySigma);
-    const double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
-    if (searchRadius > 0)
-        detail::keepDisc(points, orientations, center, searchRadius);
     report.imageCircleRadius = circle;
-    report.searchRadius = searchRadius > 0 ? searchRadius : report.rMax;
-    report.numEdgePoints = (int)points.size();
     report.timings.edges = detail::nowMs() - t;
     if (points.empty())
         detail::throwNoLinesFound("the image has no edges (is it uniform?)");
 
-    // Stage 2
-    t = detail::nowMs();
-    const detail::HoughInput houghInput(points, orientations, size, searchRadius);
-    HoughResult hough = detail::houghDivisionLines(houghInput, params);
-    for (EstimationParams chunk; detail::nextSearchChunk(hough.pValues, hough.p0, params, chunk);)
+    // Stages 2 and 3 on the edge points of the disc of @p searchRadius (0: the whole frame).
+    struct Attempt
     {
-        const double before = hough.p0;
-        detail::mergeSearchChunk(hough, detail::houghDivisionLines(houghInput, chunk));
-        if (hough.p0 == before)
-            break;
-    }
-    report.timings.hough = detail::nowMs() - t;
-
-    t = detail::nowMs();
-    // The cosines and sines of the orientations are the Hough input's centred normals: computed
-    // once (38000 points: 1.1 ms of trigonometry serially).
-    const detail::AssociationInput edges(houghInput.pts, houghInput.centered.nx, houghInput.centered.ny);
-    auto associateAtP0 = [&]() {
-        const DivisionModel model0 = DivisionModel::fromPWithCenter(hough.p0, center, houghInput.rMax);
-        std::vector<DetectedLine> ls = detail::associate(edges, model0, hough.lines, params);
-        if (ls.empty())
-            detail::throwNoLinesFound("no line has enough aligned edge points to stand out from chance (min-length, "
-                                      "significance and extent tests)");
-        return ls;
+        HoughResult hough;
+        detail::Stage3Outcome out;
+        std::vector<DetectedLine> lines;
+        EstimationParams stage3Params;
+        int numEdgePoints = 0;
     };
-    std::vector<DetectedLine> lines = associateAtP0();
-    report.timings.association = detail::nowMs() - t;
+    bool searchedToTheTop = false; // the last attempt's Hough stage searched up to kMaxSearchedP
+    auto attempt = [&](double searchRadius, std::vector<Point2f> pts, std::vector<float> ori) {
+        Attempt a;
+        if (searchRadius > 0)
+            detail::keepDisc(pts, ori, center, searchRadius);
+        a.numEdgePoints = (int)pts.size();
+        if (pts.empty())
+            detail::throwNoLinesFound("the image has no edges (is it uniform?)");
+        // Stage 2
+        double ts = detail::nowMs();
+        const detail::HoughInput houghInput(pts, ori, size, searchRadius);
+        a.hough = detail::houghDivisionLines(houghInput, params);
+        for (EstimationParams chunk; detail::nextSearchChunk(a.hough.pValues, a.hough.p0, params, chunk);)
+        {
+            const double before = a.hough.p0;
+            detail::mergeSearchChunk(a.hough, detail::houghDivisionLines(houghInput, chunk));
+            if (a.hough.p0 == before)
+                break;
+        }
+        searchedToTheTop = a.hough.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep;
+        report.timings.hough += detail::nowMs() - ts;
 
-    /* A circular fisheye is fitted with k2 and the centre (MODEL_K1K2_CENTER) where the model asked
-    for is the paper's one-parameter model: no division model is a fisheye's projection, and one
-    parameter cannot follow it from the axis to the rim (lines at 30 and at 75 degrees want kappas
-    10 % apart), so its estimates scatter at about two floors; the second term follows it (measured
-    on rendered equidistant lenses, doc/accuracy.md: medians 1.2-2.3 px against 2.8-3.6). The paper's
-    method does not cover such lenses; for every lens it does cover, MODEL_K1 stays MODEL_K1. A fit
-    that runs off falls back to the one-parameter model and says so, as for any extended model. */
-    EstimationParams stage3Params = params;
-    if (circle > 0 && params.model == MODEL_K1 && haveCeresRefinement())
-        stage3Params.model = MODEL_K1K2_CENTER;
-    // Stage 3 (refinement_pipeline.cpp): the estimate of one image is the joint estimate of it.
-    t = detail::nowMs();
-    auto stage3 = [&](std::vector<DetectedLine> ls, double p, bool searchFurther) {
-        std::vector<detail::ImageLines> images(1);
-        images[0].edges = &edges;
-        images[0].lines = std::move(ls);
-        const Vec2d searched(hough.pValues.front(), hough.pValues.back());
-        detail::Stage3Outcome o =
-            detail::refineStage3(images, p, size, searched, stage3Params, searchRadius, false, searchFurther);
-        o.imageCircleRadius = circle;
-        return std::make_pair(std::move(o), std::move(images[0].lines));
+        ts = detail::nowMs();
+        // The cosines and sines of the orientations are the Hough input's centred normals: computed
+        // once (38000 points: 1.1 ms of trigonometry serially).
+        const detail::AssociationInput edges(houghInput.pts, houghInput.centered.nx, houghInput.centered.ny);
+        auto associateAtP0 = [&]() {
+            const DivisionModel model0 = DivisionModel::fromPWithCenter(a.hough.p0, center, houghInput.rMax);
+            std::vector<DetectedLine> ls = detail::associate(edges, model0, a.hough.lines, params);
+            if (ls.empty())
+                detail::throwNoLinesFound("no line has enough aligned edge points to stand out from chance "
+                                          "(min-length, significance and extent tests)");
+            return ls;
+        };
+        std::vector<DetectedLine> lines = associateAtP0();
+        report.timings.association += detail::nowMs() - ts;
+
+        /* A fisheye seen through a disc (a circular fisheye's, or the frame's inscribed disc for a
+        full-frame lens beyond the division model of the whole frame, below) is fitted with k2 and
+        the centre (MODEL_K1K2_CENTER) where the model asked for is the paper's one-parameter model:
+        no division model is a fisheye's projection, and one parameter cannot follow it from the
+        axis to the rim (lines at 30 and at 75 degrees want kappas 10 % apart), so its estimates
+        scatter at about two floors; the second term follows it (measured on rendered equidistant
+        lenses, doc/accuracy.md: medians 1.2-2.3 px against 2.8-3.6). The paper's method does not
+        cover such lenses; for every lens it does cover, MODEL_K1 stays MODEL_K1. A fit that runs
+        off falls back to the one-parameter model and says so, as for any extended model. */
+        a.stage3Params = params;
+        if (searchRadius > 0 && params.model == MODEL_K1 && haveCeresRefinement())
+            a.stage3Params.model = MODEL_K1K2_CENTER;
+        // Stage 3 (refinement_pipeline.cpp): the estimate of one image is the joint estimate of it.
+        ts = detail::nowMs();
+        auto stage3 = [&](std::vector<DetectedLine> ls, double p, bool searchFurther) {
+            std::vector<detail::ImageLines> images(1);
+            images[0].edges = &edges;
+            images[0].lines = std::move(ls);
+            const Vec2d searched(a.hough.pValues.front(), a.hough.pValues.back());
+            detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, a.stage3Params, searchRadius,
+                                                           false, searchFurther);
+            o.imageCircleRadius = circle;
+            return std::make_pair(std::move(o), std::move(images[0].lines));
+        };
+        auto outcome = stage3(std::move(lines), a.hough.p0, true);
+        while (std::isfinite(outcome.first.searchFurtherTo))
+        {   // the lines want a p beyond the searched range: search up to there, and start again, until
+            // the range reaches its top (each pass grows it; if the best p0 stays, the same lines run
+            // away again: "no lines found")
+            detail::extendSearchTo(a.hough, houghInput, params, outcome.first.searchFurtherTo);
+            searchedToTheTop = a.hough.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep;
+            outcome = stage3(associateAtP0(), a.hough.p0, !searchedToTheTop);
+        }
+        report.timings.refine += detail::nowMs() - ts;
+        a.out = std::move(outcome.first);
+        a.lines = std::move(outcome.second);
+        return a;
     };
-    auto outcome = stage3(std::move(lines), hough.p0, true);
-    if (std::isfinite(outcome.first.searchFurtherTo))
-    {   // the lines want a p beyond the searched range: search up to there, and start again
-        // (if the best p0 stays, the same lines run away again: "no lines found")
-        detail::extendSearchTo(hough, houghInput, params, outcome.first.searchFurtherTo);
-        outcome = stage3(associateAtP0(), hough.p0, false);
+
+    report.timings.hough = report.timings.association = report.timings.refine = 0;
+    const double circleDisc = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
+    double searchRadius = circleDisc;
+    Attempt a;
+    try
+    {
+        a = attempt(searchRadius, points, orientations);
     }
-    report.p0 = hough.p0;
-    report.pValues = hough.pValues;
-    report.houghScores = hough.scores;
-    const detail::Stage3Outcome& out = outcome.first;
-    lines = std::move(outcome.second);
-    report.timings.refine = detail::nowMs() - t;
-    report.lines = std::move(lines);
-    report.evidence.peakProminence = detail::peakProminence(hough.scores, hough.coarseScores);
-    detail::fillReport(report, out, stage3Params);
+    catch (const cv::Exception& e)
+    {
+        /* A full-frame fisheye beyond 180 degrees: its best division model of the whole frame has
+        its singular circle inside the frame's corners (kappa < -1 about r_max), which no p
+        expresses, so the search climbs to its top (p = kMaxSearchedP, kappa = -0.95) and the lines
+        still want more. About the radius of the frame's inscribed disc, half the short side (0.6
+        r_max on a 4:3 frame, where kappa is 0.36 of its value about r_max), the same lens has a p:
+        the estimate starts again there, as for a circular fisheye's disc. Only that failure is
+        retried: a photo without lines still says "no lines found". */
+        if (e.code != Error::StsObjectNotFound || circle > 0 || !searchedToTheTop)
+            throw;
+        searchRadius = 0.5 * std::min(size.width, size.height);
+        a = attempt(searchRadius, points, orientations);
+    }
+    report.numEdgePoints = a.numEdgePoints;
+    report.searchRadius = searchRadius > 0 ? searchRadius : report.rMax;
+    report.p0 = a.hough.p0;
+    report.pValues = a.hough.pValues;
+    report.houghScores = a.hough.scores;
+    const detail::Stage3Outcome& out = a.out;
+    report.lines = std::move(a.lines);
+    report.evidence.peakProminence = detail::peakProminence(a.hough.scores, a.hough.coarseScores);
+    detail::fillReport(report, out, a.stage3Params);
     if (circle > 0)
         report.warnings.push_back(detail::imageCircleNote(report, out.chosen.model));
+    else if (searchRadius > 0)
+        report.warnings.push_back(detail::inscribedDiscNote(report, out.chosen.model));
     report.timings.total = detail::nowMs() - tStart;
     return out.chosen.model;
 }

@@ -113,143 +113,188 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         std::nth_element(circles.begin(), circles.begin() + circles.size() / 2, circles.end());
         circle = circles[circles.size() / 2];
     }
-    const double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
+    // Stages 2 and 3 on the edge points of the disc of @p searchRadius (0: the whole frame).
+    std::vector<ImageData> stage1(n);
     for (size_t i = 0; i < n; ++i)
     {
-        EstimationReport& r = report.images[i];
-        if (searchRadius > 0)
-            detail::keepDisc(data[i].points, data[i].orientations, center, searchRadius);
-        r.imageCircleRadius = data[i].imageCircle;
-        r.searchRadius = searchRadius > 0 ? searchRadius : rMax;
-        r.numEdgePoints = (int)data[i].points.size();
-        joint.numEdgePoints += r.numEdgePoints;
-        joint.timings.edges += r.timings.edges;
-
-        double t = detail::nowMs();
-        if (!data[i].points.empty())
-        {
-            data[i].input.reset(new detail::HoughInput(data[i].points, data[i].orientations, size, searchRadius));
-            data[i].hough = detail::houghDivisionLines(*data[i].input, params, &data[i].linesAtP);
-            r.p0 = data[i].hough.p0;
-            r.pValues = data[i].hough.pValues;
-            r.houghScores = data[i].hough.scores;
-        }
-        joint.timings.hough += detail::nowMs() - t;
+        stage1[i].points = data[i].points;
+        stage1[i].orientations = data[i].orientations;
     }
-    if (joint.numEdgePoints == 0)
-        detail::throwNoLinesFound("no image has edges (are they uniform?)");
-
-    // Stage 2: p0 of the summed curve. Every image votes on the same grid (same parameters), so
-    // the curves add up entry by entry; the grid grows while the sum's best is at one of its ends,
-    // as one image's does (detail::nextSearchChunk).
     double p0 = 0;
-    auto sumCurves = [&]() {
-        joint.pValues.clear();
-        for (const ImageData& d : data)
-            if (!d.hough.pValues.empty())
-            {
-                joint.pValues = d.hough.pValues;
-                break;
-            }
-        joint.houghScores.assign(joint.pValues.size(), 0.0);
-        for (const ImageData& d : data)
-            for (size_t k = 0; k < d.hough.scores.size() && k < joint.houghScores.size(); ++k)
-                joint.houghScores[k] += d.hough.scores[k];
-        const size_t best = (size_t)(std::max_element(joint.houghScores.begin(), joint.houghScores.end()) -
-                                     joint.houghScores.begin());
-        p0 = joint.pValues[best];
-    };
-    sumCurves();
-    double t = detail::nowMs();
-    // Every image votes on one more stretch of the grid, and the curves are summed again.
-    auto addChunk = [&](const EstimationParams& chunk) {
+    std::vector<detail::AssociationInput> edges;
+    std::vector<detail::ImageLines> lines;
+    bool searchedToTheTop = false; // the last attempt searched up to kMaxSearchedP
+    EstimationParams stage3Params = params;
+    auto attempt = [&](double searchRadius) {
+        joint.numEdgePoints = 0;
+        joint.timings.edges = 0;
         for (size_t i = 0; i < n; ++i)
+        {
+            EstimationReport& r = report.images[i];
+            data[i].points = stage1[i].points;
+            data[i].orientations = stage1[i].orientations;
+            data[i].input.reset();
+            data[i].hough = HoughResult();
+            data[i].linesAtP.clear();
+            if (searchRadius > 0)
+                detail::keepDisc(data[i].points, data[i].orientations, center, searchRadius);
+            r.imageCircleRadius = data[i].imageCircle;
+            r.searchRadius = searchRadius > 0 ? searchRadius : rMax;
+            r.numEdgePoints = (int)data[i].points.size();
+            joint.numEdgePoints += r.numEdgePoints;
+            joint.timings.edges += r.timings.edges;
+
+            double t = detail::nowMs();
             if (!data[i].points.empty())
             {
-                std::vector<std::vector<HoughLine>> chunkLines;
-                const HoughResult more = detail::houghDivisionLines(*data[i].input, chunk, &chunkLines);
-                const bool above = more.pValues.front() > data[i].hough.pValues.back();
-                detail::mergeSearchChunk(data[i].hough, more);
-                data[i].linesAtP.insert(above ? data[i].linesAtP.end() : data[i].linesAtP.begin(),
-                                        chunkLines.begin(), chunkLines.end());
-                report.images[i].p0 = data[i].hough.p0;
-                report.images[i].pValues = data[i].hough.pValues;
-                report.images[i].houghScores = data[i].hough.scores;
+                data[i].input.reset(new detail::HoughInput(data[i].points, data[i].orientations, size, searchRadius));
+                data[i].hough = detail::houghDivisionLines(*data[i].input, params, &data[i].linesAtP);
+                r.p0 = data[i].hough.p0;
+                r.pValues = data[i].hough.pValues;
+                r.houghScores = data[i].hough.scores;
             }
-        sumCurves();
-    };
-    auto searchOn = [&]() {
-        for (EstimationParams chunk; detail::nextSearchChunk(joint.pValues, p0, params, chunk);)
-        {
-            const double before = p0;
-            addChunk(chunk);
-            if (p0 == before)
-                break;
+            joint.timings.hough += detail::nowMs() - t;
         }
-    };
-    searchOn();
-    joint.timings.hough += detail::nowMs() - t;
-    joint.p0 = p0;
+        if (joint.numEdgePoints == 0)
+            detail::throwNoLinesFound("no image has edges (are they uniform?)");
 
-    t = detail::nowMs();
-    std::vector<detail::AssociationInput> edges;
-    edges.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-    {
-        if (data[i].input)
-            edges.emplace_back(data[i].input->pts, data[i].input->centered.nx, data[i].input->centered.ny);
-        else
-            edges.emplace_back(std::vector<Point2f>(), std::vector<float>(), std::vector<float>());
-    }
-    std::vector<detail::ImageLines> lines(n);
-    auto associateAtP0 = [&]() {
-        const DivisionModel model0 =
-            DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
-        size_t total = 0;
+        // Stage 2: p0 of the summed curve. Every image votes on the same grid (same parameters), so
+        // the curves add up entry by entry; the grid grows while the sum's best is at one of its ends,
+        // as one image's does (detail::nextSearchChunk).
+        p0 = 0;
+        auto sumCurves = [&]() {
+            joint.pValues.clear();
+            for (const ImageData& d : data)
+                if (!d.hough.pValues.empty())
+                {
+                    joint.pValues = d.hough.pValues;
+                    break;
+                }
+            joint.houghScores.assign(joint.pValues.size(), 0.0);
+            for (const ImageData& d : data)
+                for (size_t k = 0; k < d.hough.scores.size() && k < joint.houghScores.size(); ++k)
+                    joint.houghScores[k] += d.hough.scores[k];
+            const size_t best = (size_t)(std::max_element(joint.houghScores.begin(), joint.houghScores.end()) -
+                                         joint.houghScores.begin());
+            p0 = joint.pValues[best];
+        };
+        sumCurves();
+        double t = detail::nowMs();
+        // Every image votes on one more stretch of the grid, and the curves are summed again.
+        auto addChunk = [&](const EstimationParams& chunk) {
+            for (size_t i = 0; i < n; ++i)
+                if (!data[i].points.empty())
+                {
+                    std::vector<std::vector<HoughLine>> chunkLines;
+                    const HoughResult more = detail::houghDivisionLines(*data[i].input, chunk, &chunkLines);
+                    const bool above = more.pValues.front() > data[i].hough.pValues.back();
+                    detail::mergeSearchChunk(data[i].hough, more);
+                    data[i].linesAtP.insert(above ? data[i].linesAtP.end() : data[i].linesAtP.begin(),
+                                            chunkLines.begin(), chunkLines.end());
+                    report.images[i].p0 = data[i].hough.p0;
+                    report.images[i].pValues = data[i].hough.pValues;
+                    report.images[i].houghScores = data[i].hough.scores;
+                }
+            sumCurves();
+        };
+        auto searchOn = [&]() {
+            for (EstimationParams chunk; detail::nextSearchChunk(joint.pValues, p0, params, chunk);)
+            {
+                const double before = p0;
+                addChunk(chunk);
+                if (p0 == before)
+                    break;
+            }
+        };
+        searchOn();
+        joint.timings.hough += detail::nowMs() - t;
+        joint.p0 = p0;
+
+        t = detail::nowMs();
+        edges.clear();
+        edges.reserve(n);
         for (size_t i = 0; i < n; ++i)
         {
-            ImageData& d = data[i];
-            lines[i].edges = &edges[i];
-            lines[i].lines.clear();
-            if (d.points.empty())
-                continue;
-            // Every image voted on the same grid: the joint p0 is one of its values.
-            std::vector<HoughLine> atP0 = d.hough.lines;
-            for (size_t k = 0; k < d.hough.pValues.size(); ++k)
-                if (std::abs(d.hough.pValues[k] - p0) < 1e-9 && k < d.linesAtP.size())
-                    atP0 = d.linesAtP[k];
-            lines[i].lines = detail::associate(edges[i], model0, atP0, params);
-            total += lines[i].lines.size();
+            if (data[i].input)
+                edges.emplace_back(data[i].input->pts, data[i].input->centered.nx, data[i].input->centered.ny);
+            else
+                edges.emplace_back(std::vector<Point2f>(), std::vector<float>(), std::vector<float>());
         }
-        if (total == 0)
-            detail::throwNoLinesFound("no image has a line with enough aligned edge points to stand out from chance");
-    };
-    associateAtP0();
-    joint.timings.association = detail::nowMs() - t;
-
-    // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
-    t = detail::nowMs();
-    /* Several photos' lines cover the frame, so the second term and the centre of a strong barrel
-    lens are determined where one photo's seldom are: the joint estimate fits them when the
-    one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they are
-    determined (measured, doc/accuracy.md: 8 photos of the action camera 0.90 -> 0.77 px, rendered
-    full-frame fisheyes 2.3-3 floors -> 0.3-0.5). One image is the estimate of that image. */
-    detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                     params, searchRadius, n > 1, true);
-    if (std::isfinite(out.searchFurtherTo))
-    {   // the lines want a p beyond the searched range: search up to there, and start again, as
-        // estimateDivisionModel does (detail::extendSearchTo)
-        EstimationParams chunk;
-        if (detail::searchChunkUpTo(joint.pValues, out.searchFurtherTo, params, chunk))
-            addChunk(chunk);
-        searchOn();
-        joint.p0 = p0;
+        lines.assign(n, detail::ImageLines());
+        auto associateAtP0 = [&]() {
+            const DivisionModel model0 =
+                DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
+            size_t total = 0;
+            for (size_t i = 0; i < n; ++i)
+            {
+                ImageData& d = data[i];
+                lines[i].edges = &edges[i];
+                lines[i].lines.clear();
+                if (d.points.empty())
+                    continue;
+                // Every image voted on the same grid: the joint p0 is one of its values.
+                std::vector<HoughLine> atP0 = d.hough.lines;
+                for (size_t k = 0; k < d.hough.pValues.size(); ++k)
+                    if (std::abs(d.hough.pValues[k] - p0) < 1e-9 && k < d.linesAtP.size())
+                        atP0 = d.linesAtP[k];
+                lines[i].lines = detail::associate(edges[i], model0, atP0, params);
+                total += lines[i].lines.size();
+            }
+            if (total == 0)
+                detail::throwNoLinesFound("no image has a line with enough aligned edge points to stand out from chance");
+        };
         associateAtP0();
-        out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), params,
-                                   searchRadius, n > 1, false);
+        joint.timings.association = detail::nowMs() - t;
+
+        // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
+        t = detail::nowMs();
+        /* Several photos' lines cover the frame, so the second term and the centre of a strong barrel
+        lens are determined where one photo's seldom are: the joint estimate fits them when the
+        one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they are
+        determined (measured, doc/accuracy.md: 8 photos of the action camera 0.90 -> 0.77 px, rendered
+        full-frame fisheyes 2.3-3 floors -> 0.3-0.5). One image is the estimate of that image. */
+        // A fisheye seen through a disc is fitted with k2 and the centre, as one image's estimate
+        // fits it (estimation.cpp says why).
+        stage3Params = params;
+        if (searchRadius > 0 && params.model == MODEL_K1 && haveCeresRefinement())
+            stage3Params.model = MODEL_K1K2_CENTER;
+        auto searchedToTheTopNow = [&]() { return joint.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep; };
+        searchedToTheTop = searchedToTheTopNow();
+        detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
+                                                         stage3Params, searchRadius, n > 1, !searchedToTheTop);
+        while (std::isfinite(out.searchFurtherTo))
+        {   // the lines want a p beyond the searched range: search up to there, and start again, as
+            // estimateDivisionModel does (detail::extendSearchTo), until the range reaches its top
+            EstimationParams chunk;
+            if (detail::searchChunkUpTo(joint.pValues, out.searchFurtherTo, params, chunk))
+                addChunk(chunk);
+            searchOn();
+            joint.p0 = p0;
+            searchedToTheTop = searchedToTheTopNow();
+            associateAtP0();
+            out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
+                                       stage3Params, searchRadius, n > 1, !searchedToTheTop);
+        }
+        joint.timings.refine = detail::nowMs() - t;
+        return out;
+    };
+
+    double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
+    detail::Stage3Outcome out;
+    try
+    {
+        out = attempt(searchRadius);
+    }
+    catch (const cv::Exception& e)
+    {
+        // A full-frame fisheye beyond the reach of p, as estimateDivisionModel retries it: the
+        // frame's inscribed disc (estimation.cpp says why).
+        if (e.code != Error::StsObjectNotFound || circle > 0 || !searchedToTheTop)
+            throw;
+        searchRadius = 0.5 * std::min(size.width, size.height);
+        out = attempt(searchRadius);
     }
     out.imageCircleRadius = circle;
-    joint.timings.refine = detail::nowMs() - t;
     const DivisionModel& model = out.chosen.model;
     const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
     for (size_t i = 0; i < n; ++i)
@@ -270,9 +315,11 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         r.lines = std::move(lines[i].lines);
     }
     joint.evidence.peakProminence = -1;
-    detail::fillReport(joint, out, params);
+    detail::fillReport(joint, out, stage3Params);
     if (circle > 0)
         joint.warnings.push_back(detail::imageCircleNote(joint, model));
+    else if (searchRadius > 0)
+        joint.warnings.push_back(detail::inscribedDiscNote(joint, model));
     for (EstimationReport& r : report.images)
     {   // the frame's figures, as the joint report has them (p NaN where the lens has none)
         r.p = joint.p;

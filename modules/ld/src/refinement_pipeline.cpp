@@ -543,9 +543,9 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     stage looked at, as when its best p lies at the range's end (nextSearchChunk). The caller may
     search that far and start again (a full-frame fisheye of 180 degrees: p0 5.9 in [0, 6], the
     lines' p 12; searched to 13, p0 8.7 and p 9.8). */
-    if (ranAway && searchFurther && refined.p > pSearched[1] && pSearched[1] < kMaxSearchedP - 1e-9 &&
-        refined.p <= kMaxSearchedP + kBeyondSearchedP)
-    {
+    if (ranAway && searchFurther && refined.p > pSearched[1] && pSearched[1] < kMaxSearchedP - 1e-9)
+    {   // (beyond kMaxSearchedP too: the search goes to its top, and a full-frame fisheye beyond the
+        // reach of p is then estimated in the frame's inscribed disc, estimation.cpp)
         out.searchFurtherTo = refined.p;
         return out;
     }

@@ -95,6 +95,11 @@ kappa, and where the model's singular circle lies (inside the frame: no p, the c
 defined inside it and framed to a field of view). */
 String imageCircleNote(const EstimationReport& report, const DivisionModel& model);
 
+/** The note an estimate made in the frame's inscribed disc carries (a full-frame fisheye beyond
+the division model of the whole frame, estimation.cpp): why, the disc, kappa, and where the model's
+singular circle lies. */
+String inscribedDiscNote(const EstimationReport& report, const DivisionModel& model);
+
 /** The relief of a Hough score curve, 1 - lowest / best (0 for an empty one); where @p scores has
 gaps (the coarse-to-fine search), @p coarse (HoughResult::coarseScores) and interpolation fill them. */
 double peakProminence(const std::vector<double>& scores, const std::vector<double>& coarse);

@@ -152,6 +152,47 @@ TEST(CircularFisheye, AFullFrameFisheyeOf180DegreesIsSearchedFarEnough)
     EXPECT_EQ(jr.joint.p0, r.p0);
 }
 
+TEST(CircularFisheye, AFullFrameFisheyeBeyond180DegreesIsEstimatedInItsInscribedDisc)
+{
+    /* 190 degrees across the diagonal, no surround: the best division model of the whole frame has
+    its singular circle inside the corners (kappa -1.075), which no p expresses, so the search runs
+    to its top and the lines still want more ("no lines found" on 4 of 6 such renders before). The
+    estimate starts again in the frame's inscribed disc, where the lens has a p. */
+    for (int seed : { 0, 1 })
+    {
+        FisheyeRoomParams fp;
+        fp.circleFraction = 1.0;
+        fp.seed = seed;
+        const FisheyeRoomPhoto photo = renderFisheyeRoom(fp);
+        EstimationReport r;
+        const DivisionModel m = estimateDivisionModel(photo.image, EstimationParams(), &r);
+        EXPECT_TRUE(r.linesFound);
+        EXPECT_EQ(r.imageCircleRadius, 0.0);
+        EXPECT_DOUBLE_EQ(r.searchRadius, 0.5 * std::min(fp.size.width, fp.size.height));
+        for (const DetectedLine& l : r.lines)
+            for (const Point2f& q : l.points)
+                ASSERT_LT(cv::norm(Point2d(q) - imageCenter(fp.size)), r.searchRadius);
+        bool noted = false;
+        for (const String& w : r.warnings)
+            noted |= w.rfind("full-frame fisheye beyond the reach of p: ", 0) == 0;
+        EXPECT_TRUE(noted) << "seed " << seed;
+        if (haveCeresRefinement())
+        {
+            EXPECT_EQ(r.fittedModel, MODEL_K1K2_CENTER);
+        }
+        // The horizon (90 of the lens's 95 degrees) lies inside the frame's corners: no p there.
+        EXPECT_LT(singularRadius(m), r.rMax);
+        const double raw = patternStraightness(photo, nullptr), corrected = patternStraightness(photo, &m);
+        EXPECT_LT(corrected, 0.15 * raw) << "seed " << seed << ": pattern " << raw << " px raw, " << corrected
+                                         << " px corrected";
+        // One image in the joint estimate is the same estimate.
+        JointEstimationReport jr;
+        const DivisionModel j = estimateDivisionModelJoint(std::vector<Mat>{ photo.image }, EstimationParams(), &jr);
+        EXPECT_NEAR(j.k1, m.k1, 1e-9 * std::abs(m.k1));
+        EXPECT_DOUBLE_EQ(jr.joint.searchRadius, r.searchRadius);
+    }
+}
+
 TEST(CircularFisheye, SingularRadiusAndP)
 {
     EXPECT_DOUBLE_EQ(singularRadius(DivisionModel(-1e-6, Point2d(0, 0))), 1000.0);
