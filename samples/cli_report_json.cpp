@@ -144,6 +144,9 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
         j.key("line_spread_p").value(ev.lineSpreadP);
         j.key("peak_prominence").value(ev.peakProminence);
         j.key("p_searched").beginArray().value(ev.pSearchedMin).value(ev.pSearchedMax).endArray();
+        // the radius p_searched is about: r_max, or the disc the estimate used (a circular
+        // fisheye's, or the frame's inscribed disc for a full-frame fisheye beyond the reach of p)
+        j.key("search_radius").value(rep.searchRadius);
         j.key("at_range_end").value(ev.atRangeEnd);
         j.endObject();
         j.key("reliable").value(rep.reliable);

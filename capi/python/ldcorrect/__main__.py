@@ -119,7 +119,7 @@ def _record(path: str, img: np.ndarray, result: "ldcorrect.Result", undistort_ms
         "evidence": {"num_lines": r.num_lines, "num_points": r.num_points, "reach": r.reach,
                      "line_agreement": r.line_agreement, "line_spread_p": r.line_spread_p,
                      "peak_prominence": r.peak_prominence, "p_searched": [r.p_searched_min, r.p_searched_max],
-                     "at_range_end": r.at_range_end},
+                     "search_radius": r.search_radius, "at_range_end": r.at_range_end},
         "reliable": r.reliable, "warnings": list(result.warnings),
         "timings_ms": {"edges": r.time_edges_ms, "hough": r.time_hough_ms + r.time_association_ms,
                        "refine": r.time_refine_ms, "undistort": undistort_ms, "total": r.time_total_ms},
