@@ -134,8 +134,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     };
 
     report.timings.hough = report.timings.association = report.timings.refine = 0;
-    const double circleDisc = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
-    double searchRadius = circleDisc;
+    double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
     Attempt a;
     try
     {
