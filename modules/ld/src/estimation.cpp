@@ -57,7 +57,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         EstimationParams stage3Params;
         int numEdgePoints = 0;
     };
-    bool searchedToTheTop = false; // the last attempt's Hough stage searched up to kMaxSearchedP
+    bool searchedToTheTop = false; // the last attempt's search reached kMaxSearchedP
     auto attempt = [&](double searchRadius, std::vector<Point2f> pts, std::vector<float> ori) {
         Attempt a;
         if (searchRadius > 0)
@@ -76,7 +76,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             if (a.hough.p0 == before)
                 break;
         }
-        searchedToTheTop = a.hough.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep;
+        searchedToTheTop = detail::searchedToTheTop(a.hough.pValues, params);
         report.timings.hough += detail::nowMs() - ts;
 
         ts = detail::nowMs();
@@ -124,7 +124,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             // the range reaches its top (each pass grows it; if the best p0 stays, the same lines run
             // away again: "no lines found")
             detail::extendSearchTo(a.hough, houghInput, params, outcome.first.searchFurtherTo);
-            searchedToTheTop = a.hough.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep;
+            searchedToTheTop = detail::searchedToTheTop(a.hough.pValues, params);
             outcome = stage3(associateAtP0(), a.hough.p0, !searchedToTheTop);
         }
         report.timings.refine += detail::nowMs() - ts;
@@ -151,7 +151,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         retried: a photo without lines still says "no lines found". */
         if (e.code != Error::StsObjectNotFound || circle > 0 || !searchedToTheTop)
             throw;
-        searchRadius = 0.5 * std::min(size.width, size.height);
+        searchRadius = detail::inscribedDiscRadius(size);
         a = attempt(searchRadius, points, orientations);
     }
     report.numEdgePoints = a.numEdgePoints;

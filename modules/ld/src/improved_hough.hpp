@@ -76,6 +76,17 @@ const double kMinSearchedP = -0.4;
 1.03 r_max. A lens that needs more has its singular circle inside the frame (a circular fisheye),
 which no p expresses. */
 const double kMaxSearchedP = 20.0;
+//! Whether the search over @p grid (a grid of @p params's step) has reached kMaxSearchedP.
+inline bool searchedToTheTop(const std::vector<double>& grid, const EstimationParams& params)
+{
+    return !grid.empty() && grid.back() >= kMaxSearchedP - 0.5 * params.pStep;
+}
+/** The disc a full-frame fisheye beyond the reach of p is estimated in when the whole frame's
+search reached its top (estimation.cpp says why): the frame's inscribed disc, half its short side. */
+inline double inscribedDiscRadius(Size size)
+{
+    return 0.5 * std::min(size.width, size.height);
+}
 //! How far past the largest p searched a refinement may go (refineStage3's runaway rule).
 const double kBeyondSearchedP = 1.0;
 

@@ -114,11 +114,13 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         circle = circles[circles.size() / 2];
     }
     // Stages 2 and 3 on the edge points of the disc of @p searchRadius (0: the whole frame).
-    std::vector<ImageData> stage1(n);
+    // stage 1's points, kept whole for a second attempt in another disc
+    std::vector<std::vector<Point2f>> stage1Points(n);
+    std::vector<std::vector<float>> stage1Orientations(n);
     for (size_t i = 0; i < n; ++i)
     {
-        stage1[i].points = data[i].points;
-        stage1[i].orientations = data[i].orientations;
+        stage1Points[i] = data[i].points;
+        stage1Orientations[i] = data[i].orientations;
     }
     double p0 = 0;
     std::vector<detail::AssociationInput> edges;
@@ -131,8 +133,8 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         for (size_t i = 0; i < n; ++i)
         {
             EstimationReport& r = report.images[i];
-            data[i].points = stage1[i].points;
-            data[i].orientations = stage1[i].orientations;
+            data[i].points = stage1Points[i];
+            data[i].orientations = stage1Orientations[i];
             data[i].input.reset();
             data[i].hough = HoughResult();
             data[i].linesAtP.clear();
@@ -258,8 +260,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         stage3Params = params;
         if (searchRadius > 0 && params.model == MODEL_K1 && haveCeresRefinement())
             stage3Params.model = MODEL_K1K2_CENTER;
-        auto searchedToTheTopNow = [&]() { return joint.pValues.back() >= detail::kMaxSearchedP - 0.5 * params.pStep; };
-        searchedToTheTop = searchedToTheTopNow();
+        searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
         detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
                                                          stage3Params, searchRadius, n > 1, !searchedToTheTop);
         while (std::isfinite(out.searchFurtherTo))
@@ -270,7 +271,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
                 addChunk(chunk);
             searchOn();
             joint.p0 = p0;
-            searchedToTheTop = searchedToTheTopNow();
+            searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
             associateAtP0();
             out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
                                        stage3Params, searchRadius, n > 1, !searchedToTheTop);
@@ -291,7 +292,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         // frame's inscribed disc (estimation.cpp says why).
         if (e.code != Error::StsObjectNotFound || circle > 0 || !searchedToTheTop)
             throw;
-        searchRadius = 0.5 * std::min(size.width, size.height);
+        searchRadius = detail::inscribedDiscRadius(size);
         out = attempt(searchRadius);
     }
     out.imageCircleRadius = circle;

@@ -108,7 +108,7 @@ void mergeCollinear(std::vector<DetectedLine>& lines, const DivisionModel& model
 {
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
     // Each line's points corrected once (the model does not change here), not once per pair of
-    // lines: on building.png this pass went from 0.6 ms to a tenth of that, in every round.
+    // lines: on building.png a pass went from 0.6 to 0.3 ms, in every round.
     std::vector<std::vector<Point2d>> corrected(lines.size());
     for (size_t j = 0; j < lines.size(); ++j)
         for (const Point2f& p : lines[j].points)
