@@ -123,6 +123,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         stage1Orientations[i] = data[i].orientations;
     }
     double p0 = 0;
+    double prominence = 0; // of the summed curve, its gaps filled (coarseSum below)
     std::vector<detail::AssociationInput> edges;
     std::vector<detail::ImageLines> lines;
     bool searchedToTheTop = false; // the last attempt searched up to kMaxSearchedP
@@ -181,6 +182,24 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             p0 = joint.pValues[best];
         };
         sumCurves();
+        /* The summed curve's gaps (values an image's coarse-to-fine search left unscored) filled as
+        one image's are (peakProminence): each image's full score where it has one, else its coarse
+        pass's estimate; NaN where an image has neither. */
+        auto coarseSum = [&]() {
+            std::vector<double> sum(joint.pValues.size(), 0.0);
+            for (const ImageData& d : data)
+            {
+                if (d.hough.pValues.empty())
+                    continue;
+                for (size_t k = 0; k < sum.size(); ++k)
+                {
+                    const double full = k < d.hough.scores.size() ? d.hough.scores[k] : NAN;
+                    const double coarse = k < d.hough.coarseScores.size() ? d.hough.coarseScores[k] : NAN;
+                    sum[k] += std::isfinite(full) ? full : coarse;
+                }
+            }
+            return sum;
+        };
         double t = detail::nowMs();
         // Every image votes on one more stretch of the grid, and the curves are summed again.
         auto addChunk = [&](const EstimationParams& chunk) {
@@ -276,8 +295,39 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
                                        stage3Params, searchRadius, n > 1, !searchedToTheTop);
         }
+        // A flat score curve: stage 3 from its other peaks too, and the lines choose, as for one
+        // image (detail::flatCurveStarts).
+        prominence = detail::peakProminence(joint.houghScores, coarseSum());
+        std::vector<double> starts{ p0 };
+        for (double p : detail::flatCurveStarts(joint.pValues, joint.houghScores, coarseSum(), p0, params))
+            starts.push_back(p);
+        std::vector<detail::Stage3Outcome> runs;
+        std::vector<std::vector<detail::ImageLines>> runLines;
+        std::vector<double> ran{ p0 };
+        runs.push_back(std::move(out));
+        runLines.push_back(lines);
+        for (size_t k = 1; k < starts.size(); ++k)
+        {
+            p0 = starts[k];
+            try
+            {
+                associateAtP0();
+                runs.push_back(detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
+                                                    stage3Params, searchRadius, n > 1, false));
+                runLines.push_back(lines);
+                ran.push_back(p0);
+            }
+            catch (const cv::Exception& e)
+            {   // this start's lines are not lines: the others stand
+                if (e.code != Error::StsObjectNotFound)
+                    throw;
+            }
+        }
+        const size_t chosen = detail::mostConsistentRun(runs, ran);
+        p0 = joint.p0 = ran[chosen];
+        lines = std::move(runLines[chosen]);
         joint.timings.refine = detail::nowMs() - t;
-        return out;
+        return std::move(runs[chosen]);
     };
 
     double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
@@ -315,7 +365,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         r.error = r.linesFound ? straightnessError(lines[i].lines, model) : 0.0;
         r.lines = std::move(lines[i].lines);
     }
-    joint.evidence.peakProminence = -1;
+    joint.evidence.peakProminence = prominence;
     detail::fillReport(joint, out, stage3Params);
     if (circle > 0)
         joint.warnings.push_back(detail::imageCircleNote(joint, model));

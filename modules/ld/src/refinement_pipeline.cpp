@@ -29,6 +29,80 @@ double runawayShift(double p0, const EstimationParams& params)
     return std::max(kMaxRefineShift, 3.0 * params.pStep) * (1.0 + std::max(0.0, p0));
 }
 
+std::vector<double> flatCurveStarts(const std::vector<double>& grid, const std::vector<double>& scores,
+                                    const std::vector<double>& coarse, double p0, const EstimationParams& params)
+{
+    /* Why other starts: the maximum of a curve flat within kMinProminence is noise (the issue's
+    night photo; the action camera's 3D_L0503, whose chessboard's short rows score the same at
+    every p while the few long edges that do bend are outvoted), and the refinement only moves p
+    locally (its runaway rule). So a few of the curve's other peaks are tried too, and the lines
+    decide (mostConsistentRun), not the votes. */
+    std::vector<double> starts;
+    if (peakProminence(scores, coarse) >= kMinProminence)
+        return starts;
+    std::vector<int> maxima;
+    const int n = (int)std::min(grid.size(), scores.size());
+    for (int i = 0; i < n; ++i)
+    {
+        if (!std::isfinite(scores[i]))
+            continue;
+        int l = i - 1, r = i + 1;
+        while (l >= 0 && !std::isfinite(scores[l]))
+            --l;
+        while (r < n && !std::isfinite(scores[r]))
+            ++r;
+        if ((l < 0 || scores[i] >= scores[l]) && (r >= n || scores[i] > scores[r]))
+            maxima.push_back(i);
+    }
+    std::stable_sort(maxima.begin(), maxima.end(), [&](int a, int b) { return scores[a] > scores[b]; });
+    // 3 steps apart: the refinement from a start reaches the lines' p within about a step of it
+    // (the grid puts the best p within half a step of p0 when the peak is the lines'), so starts
+    // closer than that end at the same p.
+    const double minSeparation = 3.0 * params.pStep + 1e-9;
+    std::vector<double> taken{ p0 };
+    for (int i : maxima)
+    {
+        bool separate = true;
+        for (double t : taken)
+            separate = separate && std::abs(grid[i] - t) > minSeparation;
+        if (!separate)
+            continue;
+        starts.push_back(grid[i]);
+        taken.push_back(grid[i]);
+        if ((int)starts.size() >= kMaxAlternativeStarts)
+            break;
+    }
+    return starts;
+}
+
+size_t mostConsistentRun(std::vector<Stage3Outcome>& runs, const std::vector<double>& starts)
+{
+    /* The lines a start associates are those straight at its p; at a wrong p a long edge that
+    bends is cut into pieces within max_d of some line, which one p cannot all straighten, so
+    each piece wants its own p and they scatter far beyond their noise. The Birge ratio (each
+    line's own p against the model's, in units of the line's own noise, reduced over the lines) is
+    that scatter, independent of how many lines a start found. Measured on the real sets' three
+    flat curves (doc/accuracy.md): 3D_L0503 8.1 at the peak p0 = 0.8, 3.2 from 1.5 (the truth's
+    1.49); a null control's 0.33 at 7.2 against 5.4 at p = -0.02. */
+    size_t best = 0;
+    for (size_t i = 1; i < runs.size(); ++i)
+        if (runs[i].lineP.size() >= (size_t)kMinLinesToCompare &&
+            runs[i].agreement < runs[best].agreement)
+            best = i;
+    if (runs.size() > 1)
+    {
+        String tried;
+        for (size_t i = 0; i < runs.size(); ++i)
+            tried += format("%s%.2f -> %.3f (%.1f)", i ? ", " : "", starts[i], runs[i].chosen.p, runs[i].agreement);
+        runs[best].warnings.push_back(format(
+            "the Hough score curve is flat, so its highest value p = %.2f is no better a start than its other peaks: "
+            "stage 3 started from %zu of them and kept the one whose lines agree best with one distortion (start -> "
+            "p (the lines' scatter in units of their noise)): %s; p0 is that start",
+            starts[0], runs.size(), tried.c_str()));
+    }
+    return best;
+}
+
 void throwNoLinesFound(const char* why)
 {
     CV_Error_(Error::StsObjectNotFound, ("no lines found: %s", why));

@@ -107,6 +107,27 @@ double peakProminence(const std::vector<double>& scores, const std::vector<doubl
 //! under which the coarse-to-fine search too stops trusting a curve (hough_search.cpp).
 const double kMinProminence = 0.15;
 
+/** Where else stage 3 starts when the Hough score curve has no real peak (relief under
+kMinProminence, peakProminence): the other local maxima of the scored values of @p grid, strongest
+first, each more than 3 steps from p0 and from those taken, at most kMaxAlternativeStarts of them.
+Empty when the curve has a peak: then p0 is the estimate's only start. The caller runs stage 3 from
+each (associating the lines of that value of p) and keeps the run mostConsistentRun chooses. */
+std::vector<double> flatCurveStarts(const std::vector<double>& grid, const std::vector<double>& scores,
+                                    const std::vector<double>& coarse, double p0, const EstimationParams& params);
+//! At most this many starts besides p0 (flatCurveStarts): a flat curve has a maximum of noise
+//! every few steps, and the lines' p lies within the runaway distance of one of the strongest.
+const int kMaxAlternativeStarts = 4;
+
+/** Of stage 3's runs from the starts @p starts (runs[0] from the grid's best p0, flatCurveStarts
+for the rest), the one whose lines agree best with one distortion: the smallest Birge ratio
+(Stage3Outcome::agreement), among the runs with at least kMinLinesToCompare lines (runs[0] always
+counts). Its warnings get a note of the starts and the choice. Returns its index. */
+size_t mostConsistentRun(std::vector<Stage3Outcome>& runs, const std::vector<double>& starts);
+/** A run's Birge ratio is compared only over this many lines or more: the reduced chi-square of
+nu = lines - 1 degrees of freedom scatters by sqrt(2 / nu) of itself, half of it at nu = 8, so
+that two runs' ratios that differ by a factor of 2 (their chi-squares by 4) differ beyond it. */
+const int kMinLinesToCompare = 9;
+
 /** How far stage 3 may move p from the Hough value p0 before it declares the lines not lines:
 max(0.5, 3 grid steps) of 1 + p0. The grid puts p0 within half a step of the best p when the
 lines are lines, so a refinement that travels several steps found something else to straighten;

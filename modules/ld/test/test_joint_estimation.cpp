@@ -1,6 +1,7 @@
 // Joint estimation over several images of one camera: lines from all of them, one model.
 #include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
+#include "refinement_pipeline.hpp" // kMinProminence
 
 #include <algorithm>
 #include <cmath>
@@ -102,9 +103,23 @@ TEST_P(JointFewLines, BeatsTheWorstSingleImage)
                     report.images[0].houghScores[k] + report.images[1].houghScores[k] +
                         report.images[2].houghScores[k],
                     1e-9 * std::max(1.0, report.joint.houghScores[k]));
-    EXPECT_EQ(report.joint.p0, report.joint.pValues[std::max_element(report.joint.houghScores.begin(),
-                                                                     report.joint.houghScores.end()) -
-                                                    report.joint.houghScores.begin()]);
+    // p0 is the joint curve's best value, unless the curve is flat: then stage 3 started from its
+    // other peaks too, and p0 is the peak the lines chose (detail::flatCurveStarts), named in a note
+    const std::vector<double>& s = report.joint.houghScores;
+    const size_t best = std::max_element(s.begin(), s.end()) - s.begin();
+    const bool flat = std::any_of(report.joint.warnings.begin(), report.joint.warnings.end(), [](const String& w) {
+        return w.find("the Hough score curve is flat") != String::npos;
+    });
+    if (!flat)
+        EXPECT_EQ(report.joint.p0, report.joint.pValues[best]);
+    else
+    {
+        const size_t k = std::find(report.joint.pValues.begin(), report.joint.pValues.end(), report.joint.p0) -
+                         report.joint.pValues.begin();
+        ASSERT_LT(k, s.size());
+        EXPECT_TRUE((k == 0 || s[k] >= s[k - 1]) && (k + 1 == s.size() || s[k] > s[k + 1])) << "p0 " << report.joint.p0;
+        EXPECT_GE(s[k], (1 - cv::ld::detail::kMinProminence) * s[best]);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(Lenses, JointFewLines,
