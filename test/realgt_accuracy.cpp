@@ -9,6 +9,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <map>
@@ -149,6 +150,29 @@ TEST(RealLenses, ActionCamera)
     // its lines is not the one that fits the whole lens best, and nothing inside the photo shows it
     // (doc/accuracy.md and doc/confidence.md give the figures).
     expectDistortedSet(runSet(dir), false, false);
+}
+
+/* 3D_L0503: a dark photo whose chessboard's short rows score alike at every p, so that the Hough
+curve is flat within 14 % and its maximum, p = 0.8, is noise (the lens's best p over the frame is
+1.49). From there the lines settled at p = 0.88, 9.9 px from the truth; the curve's other peaks
+are starts too now, and the lines chose (detail::mostConsistentRun). */
+TEST(RealLenses, AFlatScoreCurveIsDecidedByTheLines)
+{
+    LD_REALGT_SET(dir, "gopro_hero3");
+    const TruthSet truth = TruthSet::load(dir);
+    const double floor = divisionFloor(truth).error.rmsPx;
+    const Mat img = imread(dir + "/3D_L0503.JPG", IMREAD_UNCHANGED);
+    ASSERT_FALSE(img.empty());
+    ld::EstimationReport r;
+    const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
+    EXPECT_LT(r.evidence.peakProminence, 0.15);
+    const double best = r.pValues[std::max_element(r.houghScores.begin(), r.houghScores.end()) - r.houghScores.begin()];
+    EXPECT_NE(r.p0, best); // another peak won
+    EXPECT_TRUE(std::any_of(r.warnings.begin(), r.warnings.end(), [](const String& w) {
+        return w.rfind("the Hough score curve is flat, so its highest value p = 0.80 is no better a start", 0) == 0;
+    }));
+    EXPECT_FALSE(r.reliable); // the curve is still flat: the estimate says so
+    EXPECT_LE(wholeImageError(truth, m).rmsPx, 2 * floor);
 }
 
 TEST(RealLenses, NullControlIsNotMadeWorse)

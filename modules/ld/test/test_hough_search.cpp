@@ -3,6 +3,7 @@
 // (thresholded votes, reused accumulators) against a vote from scratch: the same scores bit for bit.
 #include "test_precomp.hpp"
 #include "improved_hough.hpp"  // houghScoreAtP, the reference
+#include "refinement_pipeline.hpp" // flatCurveStarts
 #include "test_scene_case.hpp"
 #include "test_data.hpp"
 
@@ -208,6 +209,37 @@ TEST(HoughVoting, ThresholdedVotesEqualVotesFromScratch)
             }
         }
     }
+}
+
+// A flat curve's other starts: its local maxima other than p0, strongest first, more than 3 steps
+// from p0 and from each other, at most kMaxAlternativeStarts; none when the curve has a peak.
+TEST(FlatCurveStarts, AreTheOtherSeparatePeaksStrongestFirst)
+{
+    std::vector<double> grid;
+    for (int i = 0; i <= 30; ++i)
+        grid.push_back(0.1 * i);
+    std::vector<double> s(grid.size(), 100.0);
+    s[8] = 110;  // p0 = 0.8
+    s[10] = 109; // 2 steps from p0: ends where p0's run ends
+    s[15] = 108;
+    s[17] = 107.5; // 2 steps from 1.5
+    s[23] = 107;
+    s[28] = 106;
+    s[2] = 105;
+    s[5] = std::numeric_limits<double>::quiet_NaN(); // unscored: skipped, not a neighbour
+    s[4] = 104.5;
+    const EstimationParams params;
+    const std::vector<double> starts = cv::ld::detail::flatCurveStarts(grid, s, {}, 0.8, params);
+    ASSERT_EQ(starts.size(), (size_t)cv::ld::detail::kMaxAlternativeStarts);
+    EXPECT_NEAR(starts[0], 1.5, 1e-12);
+    EXPECT_NEAR(starts[1], 2.3, 1e-12);
+    EXPECT_NEAR(starts[2], 2.8, 1e-12);
+    EXPECT_NEAR(starts[3], 0.2, 1e-12);
+
+    // the same peaks on a curve with relief (lowest 30 % below the best): p0 is the only start
+    std::vector<double> peaked = s;
+    peaked[30] = 77;
+    EXPECT_TRUE(cv::ld::detail::flatCurveStarts(grid, peaked, {}, 0.8, params).empty());
 }
 
 } // namespace
