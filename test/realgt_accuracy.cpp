@@ -145,11 +145,12 @@ TEST(RealLenses, FullFrameFisheye)
 TEST(RealLenses, ActionCamera)
 {
     LD_REALGT_SET(dir, "gopro_hero3");
-    // Neither the worst photo (3 floor + 1 px) nor the flagging of every photo beyond the bound
-    // holds yet: where the chessboard covers part of the frame, the division model that straightens
-    // its lines is not the one that fits the whole lens best, and nothing inside the photo shows it
+    // The worst photo within 3 floor + 1 px: where the chessboard covers part of the frame, the
+    // one-parameter model that straightens its lines is not the one that fits the whole lens best,
+    // and the second term that stage 3 fits for strong lenses follows the lens there (0495, 0497,
+    // 0498: 4.83, 4.43, 3.94 px with one parameter). Not every photo beyond 2 floors is flagged yet
     // (doc/accuracy.md and doc/confidence.md give the figures).
-    expectDistortedSet(runSet(dir), false, false);
+    expectDistortedSet(runSet(dir), true, false);
 }
 
 /* 3D_L0503: a dark photo whose chessboard's short rows score alike at every p, so that the Hough
@@ -244,11 +245,15 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
         const double e = wholeImageError(s.truth, m).rmsPx;
         std::printf("%s joint over %zu photos: %.2f px, floor %.2f (%.2fx)\n", name, s.images.size(), e, s.floor,
                     e / s.floor);
-        // The target. Both lenses are strong barrel (kappa -0.6 and -0.8): the joint
-        // estimate fits k2 and the centre too (joint_estimation.cpp); measured 1.07x and 1.04x
-        // (with the one-parameter model 1.25x and 1.04x).
+        // The target. Both lenses are strong barrel (kappa -0.6 and -0.8): stage 3 fits
+        // k2 and the centre too and keeps them where the lines determine them (refineStage3):
+        // the action camera's joint estimate keeps them, 0.87x (1.25x with one parameter); the
+        // fisheye's does not (one standard deviation moves its corners by 1.1 px), 1.04x.
         EXPECT_LE(e, 1.25 * s.floor) << name;
-        EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER) << name;
+        if (std::string(name) == "gopro_hero3")
+        {
+            EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER) << name;
+        }
         EXPECT_GT(jr.joint.pStd, 0.0);
     }
 }

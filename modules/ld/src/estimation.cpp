@@ -113,8 +113,8 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             images[0].edges = &edges;
             images[0].lines = std::move(ls);
             const Vec2d searched(a.hough.pValues.front(), a.hough.pValues.back());
-            detail::Stage3Outcome o = detail::refineStage3(images, p, size, searched, a.stage3Params, searchRadius,
-                                                           false, searchFurther);
+            detail::Stage3Outcome o =
+                detail::refineStage3(images, p, size, searched, a.stage3Params, searchRadius, searchFurther);
             o.imageCircleRadius = circle;
             return std::make_pair(std::move(o), std::move(images[0].lines));
         };

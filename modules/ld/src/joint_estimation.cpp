@@ -270,10 +270,10 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         // Stage 3 on all lines together (refinement_pipeline.cpp), the same pipeline as one image's.
         t = detail::nowMs();
         /* Several photos' lines cover the frame, so the second term and the centre of a strong barrel
-        lens are determined where one photo's seldom are: the joint estimate fits them when the
-        one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they are
-        determined (measured, doc/accuracy.md: 8 photos of the action camera 0.90 -> 0.77 px, rendered
-        full-frame fisheyes 2.3-3 floors -> 0.3-0.5). One image is the estimate of that image. */
+        lens are determined where one photo's are less often: stage 3 fits them when the
+        one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they
+        are determined, as for one photo (measured, doc/accuracy.md). One image is the estimate of
+        that image. */
         // A fisheye seen through a disc is fitted with k2 and the centre, as one image's estimate
         // fits it (estimation.cpp says why).
         stage3Params = params;
@@ -281,7 +281,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             stage3Params.model = MODEL_K1K2_CENTER;
         searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
         detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                         stage3Params, searchRadius, n > 1, !searchedToTheTop);
+                                                         stage3Params, searchRadius, !searchedToTheTop);
         while (std::isfinite(out.searchFurtherTo))
         {   // the lines want a p beyond the searched range: search up to there, and start again, as
             // estimateDivisionModel does (detail::extendSearchTo), until the range reaches its top
@@ -293,7 +293,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
             associateAtP0();
             out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                       stage3Params, searchRadius, n > 1, !searchedToTheTop);
+                                       stage3Params, searchRadius, !searchedToTheTop);
         }
         // A flat score curve: stage 3 from its other peaks too, and the lines choose, as for one
         // image (detail::flatCurveStarts).
@@ -313,7 +313,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             {
                 associateAtP0();
                 runs.push_back(detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                    stage3Params, searchRadius, n > 1, false));
+                                                    stage3Params, searchRadius, false));
                 runLines.push_back(lines);
                 ran.push_back(p0);
             }

@@ -117,11 +117,63 @@ const double kFoldMargin = 0.01;
 const double kOutlierFactor = 4.0;
 //! Residual (px^2) below which no line is rejected: 0.14 px RMS, straight for any purpose.
 const double kStraightEnough = 0.02;
-//! The extended models' rounds stop when no unknown moves more than this, in the normalised units
-//! of refineDivisionModelCeres (k1 R^2, k2 R^4, centre / R: 1e-4 is 0.05 px of centre at R = 500,
-//! and a change of k1 R^2 or k2 R^4 by 1e-4 moves the corner by 0.05 px: a twentieth of the
-//! verdict's 1 px bound on a model's uncertainty, under the edge points' own noise).
-const double kExtendedTolerance = 1e-4;
+/** The extended models' fits use every kFitPointStep-th point of each line. The points of an edge
+are about 1 px apart, but their positions' noise is correlated over the smoothing's width (2 sigma
+= 4 px at the default sigma, the `correlation` of the uncertainty below), so every second point
+carries nearly all of the information, at half the cost of the solves. E and the uncertainty are
+then computed over every point. */
+const int kFitPointStep = 2;
+/** The robust step, which only has to tell the lines that agree on a model from those that do not
+(its model is the start of the E fit), takes every fourth point: 4 px apart, about the noise's
+correlation length. Measured: the same estimates on every real set and render as every second
+point (doc/accuracy.md); every eighth moved the action camera's 0495 back to its one-parameter
+error. */
+const int kRobustPointStep = 4;
+/** The second term that the rule for strong barrel lenses fits (nobody asked for it) must straighten
+the lines it was not fitted to (cross-validation, refineStage3) more than chance would: Wilcoxon's
+signed-rank statistic of the held-out lines' gains beyond this many standard deviations, one-sided
+0.5 %. Strict, since the paper's one-parameter model stands unless the lines clearly want more: a
+needless k2 and centre cost the estimate its precision in p (at p = 4.5 a change of kappa by 0.005
+is 0.15 in p). Ranks and not the mean gain: a few long lines near the corners carry most of the
+squared distance, so the mean's standard error is as large as the mean on exactly the lenses that
+need the term (measured: 3D_L0497, 18 of 18 held-out lines straighter, t = 1.2); and not the bare
+count of lines that gain (a sign test): a joint estimate's many short central lines gain next to
+nothing either way and drown the long ones (8 photos of the action camera: 114 of 202). Measured:
+renders of an exact division model -3.6 to +2.0, the action camera's photos 2.9 to 4.1 (and one
+at 0.8), its joint estimate over 8 photos 3.4. */
+const double kHeldOutZ = 2.576;
+
+/** Wilcoxon's signed-rank statistic of @p d (zeros left out) as a standard normal deviate: positive
+when the positive values outrank the negative ones. Mean ranks for ties. */
+double signedRankZ(const std::vector<double>& d)
+{
+    std::vector<double> v;
+    for (double x : d)
+        if (x != 0 && std::isfinite(x))
+            v.push_back(x);
+    const size_t n = v.size();
+    if (n == 0)
+        return 0.0;
+    std::vector<size_t> order(n);
+    for (size_t i = 0; i < n; ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return std::abs(v[a]) < std::abs(v[b]); });
+    double wPlus = 0;
+    for (size_t i = 0; i < n;)
+    {
+        size_t j = i;
+        while (j + 1 < n && std::abs(v[order[j + 1]]) == std::abs(v[order[i]]))
+            ++j;
+        const double rank = 0.5 * (double)(i + j) + 1.0;
+        for (size_t k = i; k <= j; ++k)
+            if (v[order[k]] > 0)
+                wPlus += rank;
+        i = j + 1;
+    }
+    const double N = (double)n;
+    const double mean = N * (N + 1) / 4, var = N * (N + 1) * (2 * N + 1) / 24;
+    return (wPlus - mean) / std::sqrt(var);
+}
 /** A free centre farther than this fraction of r_max from the image centre is not accepted. The
 optical axis of a camera's lens meets its sensor within a few percent of the frame of the centre
 (calibrations of phones, action and machine-vision cameras: under 5 %); a fitted centre far beyond
@@ -251,11 +303,19 @@ std::vector<ImageLines> reassociate(const std::vector<ImageLines>& images, const
     return again;
 }
 
-//! Largest change of an unknown between two models, in normalised units (see kExtendedTolerance).
-double modelChange(const DivisionModel& a, const DivisionModel& b, double R)
+//! Every @p step-th point of each line (a line of fewer than 2 such points keeps its own).
+std::vector<DetectedLine> thinnedForFit(std::vector<DetectedLine> lines, int step = kFitPointStep)
 {
-    const double R2 = R * R;
-    return std::max({ std::abs(a.k1 - b.k1) * R2, std::abs(a.k2 - b.k2) * R2 * R2, cv::norm(a.center - b.center) / R });
+    for (DetectedLine& l : lines)
+    {
+        if (l.points.size() < 2 * (size_t)step)
+            continue;
+        size_t kept = 0;
+        for (size_t i = 0; i < l.points.size(); i += step)
+            l.points[kept++] = l.points[i];
+        l.points.resize(kept);
+    }
+    return lines;
 }
 
 //! Scale of the robust pre-solve (px^2 per point): twice the median line's mean squared distance
@@ -513,8 +573,7 @@ void refitAt(std::vector<DetectedLine>& lines, const DivisionModel& model)
 } // namespace
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius, bool extendStrongBarrel,
-                           bool searchFurther)
+                           const EstimationParams& params, double searchRadius, bool searchFurther)
 {
     Stage3Outcome out;
     out.imageSize = size;
@@ -537,7 +596,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     rule that drops a line about the image centre (its residual, its own p) drops first the lines
     that pin down an off-centre lens's centre, since those are the ones a fixed centre leaves
     least straight. They judge the lines at their own model instead (refinement loop below). */
-    const bool mayExtend = extendStrongBarrel && params.model == MODEL_K1 && haveCeresRefinement();
+    const bool mayExtend = params.model == MODEL_K1 && params.extendStrongLenses && haveCeresRefinement();
     const std::vector<ImageLines> associatedAtP0 =
         params.model != MODEL_K1 || mayExtend ? images : std::vector<ImageLines>();
 
@@ -648,72 +707,90 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         lines that disagree with it, and only then minimises E itself on the lines that are left. */
         const char* name = extendedKind == MODEL_K1_CENTER ? "k1-center" : "k1k2-center";
         std::vector<ImageLines> ext = associatedAtP0;
-        DivisionModel model = refined.model;
         RefinementResult res;
         int iterations = 0;
-        bool settled = false;
         // A model that runs off (its centre beyond kMaxCentreShift) or folds the image ends the
-        // rounds: the fallback below takes over, and later rounds would start from nonsense.
+        // rounds: the fallback below takes over, and a later round would start from nonsense.
         auto runsOff = [&](const DivisionModel& m) {
             return !std::isfinite(m.k1) || cv::norm(m.center - center) / rMax > kMaxCentreShift ||
                    !m.isOneToOne(radiusAbout(m.center));
         };
-        DivisionModel twoRoundsAgo = model;
-        for (int round = 0; round <= kMaxAssociationRounds; ++round)
+        /* Two rounds. The first: the robust solve, the lines that disagree with it dropped, E
+        minimised on the rest. The second: the points re-associated at that model (near the
+        borders it moves them by pixels from where the one-parameter model had them) and E
+        minimised again. More rounds were run until the model stopped moving, up to 9: each one
+        drops the lines that disagree with the round's model, and a dropped line never comes back,
+        so the rounds mostly thinned the evidence (the joint fisheye640 estimate went from 238 lines
+        to 64) while the model moved by less than its uncertainty; measured against the truth, the
+        two rounds are as good or better on every set and model (doc/accuracy.md), at a fifth of
+        the cost. */
+        const std::vector<DetectedLine> start = pooled(ext);
+        const RefinementResult robust = refineDivisionModelCeres(thinnedForFit(start, kRobustPointStep), refined.model, size,
+                                                                 extendedKind, params, robustScale(start, refined.model),
+                                                                 false, searchRadius);
+        iterations += robust.iterations;
+        res = robust;
+        if (!runsOff(robust.model))
         {
-            std::vector<DetectedLine> current = pooled(ext);
-            const RefinementResult robust = refineDivisionModelCeres(current, model, size, extendedKind, params,
-                                                                     robustScale(current, model), false, searchRadius);
-            iterations += robust.iterations;
-            if (runsOff(robust.model))
-            {
-                res = robust;
-                break;
-            }
             dropInconsistentLines(ext, robust.model);
-            res = refineDivisionModelCeres(pooled(ext), robust.model, size, extendedKind, params, 0.0, false,
-                                           searchRadius);
+            res = refineDivisionModelCeres(thinnedForFit(pooled(ext)), robust.model, size, extendedKind, params, 0.0,
+                                           false, searchRadius);
             iterations += res.iterations;
-            if (runsOff(res.model))
-                break;
-            const double change = modelChange(model, res.model, rMax);
-            // The association can alternate between two sets of points whose models differ by
-            // more than the tolerance; back where it was two rounds ago, it has settled on that pair.
-            const bool cycled = round > 1 && modelChange(twoRoundsAgo, res.model, rMax) <= kExtendedTolerance;
-            twoRoundsAgo = model;
-            model = res.model;
-            if ((round > 0 && change <= kExtendedTolerance) || cycled)
+            std::vector<ImageLines> again =
+                runsOff(res.model) ? std::vector<ImageLines>() : reassociate(ext, res.model, params);
+            if (lineCount(again) > 0)
             {
-                settled = true;
-                break;
+                res = refineDivisionModelCeres(thinnedForFit(pooled(again)), res.model, size, extendedKind, params,
+                                               0.0, false, searchRadius);
+                iterations += res.iterations;
+                ext = std::move(again);
             }
-            if (round == kMaxAssociationRounds)
-                break;
-            std::vector<ImageLines> again = reassociate(ext, model, params);
-            if (lineCount(again) == 0)
-            {
-                settled = true; // nothing better to associate: the lines and res still belong together
-                break;
-            }
-            ext = std::move(again);
         }
+        res.error = straightnessError(pooled(ext), res.model);
         res.iterations = iterations;
         res.error0 = straightnessError(pooled(ext), model0);
-        out.ceres = res;
+        if (!automatic) // asked for: its run is reported, kept or not; the rule's only when kept
+            out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
         const double extRMax = radiusAbout(res.model.center);
         const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
         bool determined = true;
         if (automatic && !ranOff)
         {   // kept only where the lines determine it (kMaxExtendedCornerStd)
+            std::vector<DetectedLine> lines = pooled(ext);
+            refitAt(lines, res.model);
             Stage3Outcome trial = out;
             trial.chosen = res;
             trial.modelKind = extendedKind;
             trial.rMax = extRMax;
-            std::vector<DetectedLine> lines = pooled(ext);
-            refitAt(lines, res.model);
             extendedUncertainty(trial, lines, correlation);
             determined = trial.cornerStd <= kMaxExtendedCornerStd;
+            if (determined)
+            {   /* and only where it predicts lines it was not fitted to better than one parameter
+                does (two-fold cross-validation over the lines, alternate lines in each half: a
+                photo's lines are ranked by votes, so both halves span the frame alike). A lens the
+                division model fits exactly (a stereographic one, a render) gains nothing from
+                three more unknowns but their fit to the noise, which a held-out half does not
+                share; a lens one parameter cannot follow bends every line the same way. */
+                std::vector<DetectedLine> half[2];
+                for (size_t j = 0; j < lines.size(); ++j)
+                    half[j % 2].push_back(lines[j]);
+                // each held-out line's sum of squared distances, one parameter's minus the
+                // extended model's, against chance (kHeldOutZ)
+                std::vector<double> gain;
+                for (int f = 0; f < 2 && determined; ++f)
+                {
+                    const RefinementResult a = refineK1(half[f], refined.p);
+                    const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), res.model, size,
+                                                                        extendedKind, params, 0.0, false, searchRadius);
+                    determined = !runsOff(b.model);
+                    for (const DetectedLine& l : half[1 - f])
+                        if (l.points.size() >= 2)
+                            gain.push_back((straightnessError({ l }, a.model) - straightnessError({ l }, b.model)) *
+                                           (double)l.points.size());
+                }
+                determined = determined && signedRankZ(gain) > kHeldOutZ;
+            }
         }
         if (automatic && (ranOff || !determined))
             ; // the one-parameter model stays, as asked for; fittedModel says which was returned
@@ -727,14 +804,11 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         }
         else
         {
-            if (!settled)
-                out.warnings.push_back(format("the %s model and the association of points to lines did not settle "
-                                              "in %d rounds; the model is the last round's",
-                                              name, kMaxAssociationRounds + 1));
             if (!res.converged)
                 out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
                                               params.maxIterations));
             images = std::move(ext);
+            out.ceres = res;
             out.chosen = res;
             out.modelKind = extendedKind;
             out.producedBy = REFINE_CERES;

@@ -21,9 +21,9 @@ the corners: fitted to an equidistant or equisolid fisheye projection (r = f the
 theta/2; most fisheyes and action cameras are close to one of them), the best division model leaves
 0.1 % of r_max of residual at kappa = -0.4 (60 degrees from the axis to the corner), about the edge
 points' own noise at r_max = 600 px, growing as kappa^2 beyond (0.2 % at -0.56, 0.4 % at -0.75).
-Where several photos' lines pin the second term down, the joint estimate fits it (refineStage3). A
-stereographic lens is a division model exactly and stays one-parameter (the extended fit must
-improve on it: see refineStage3). */
+Such a lens is fitted with k2 and the centre too, where its lines pin them down (refineStage3),
+in one photo or several. A stereographic lens is a division model exactly and stays
+one-parameter: the extended fit must straighten lines it was not fitted to (refineStage3). */
 const double kStrongBarrelKappa = -0.4;
 /** The extended model replaces the one-parameter one only while one standard deviation of it moves
 no corner by more than this (px): the verdict's bound on a model's uncertainty
@@ -72,16 +72,15 @@ struct Stage3Outcome
 image centre of @p size: see refinement_pipeline.cpp for the rules. @p pSearched is the range of p
 the Hough stage searched (the runaway rule); p is about @p searchRadius (a circular fisheye's disc,
 see HoughInput), or about the image's r_max when it is 0. Throws "no lines found" (StsObjectNotFound) when the
-lines are not straight lines under one distortion. With @p extendStrongBarrel (the joint estimate,
-with the one-parameter model asked for and Ceres there), a lens with kappa <= kStrongBarrelKappa is
-fitted with k2 and the centre as well, which are kept when they are determined (corner uncertainty
-at most kMaxExtendedCornerStd) and the fit does not run off; Stage3Outcome::automaticModel says
-the rule ran. With @p searchFurther, a refinement that runs past the end of a searched range that
+lines are not straight lines under one distortion. With the one-parameter model asked for and
+Ceres there, a lens with kappa <= kStrongBarrelKappa is fitted with k2 and the centre as well,
+which are kept when they are determined (corner uncertainty at most kMaxExtendedCornerStd),
+straighten more held-out lines than chance would (cross-validation) and the fit does not run off;
+Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
 "no lines found": the caller searches up to there and calls again. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius = 0,
-                           bool extendStrongBarrel = false, bool searchFurther = false);
+                           const EstimationParams& params, double searchRadius = 0, bool searchFurther = false);
 
 /** Fills @p report from stage 3's outcome: the model's fields (p, k1, E, lines' counts, which
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).

@@ -396,8 +396,10 @@ TEST(CeresRefinement, K1CenterRecoversAnOffCentreLens)
             EXPECT_NEAR(r.p, m.pForImage(img.size()), 1e-12) << "p must use r_max about the refined centre";
             EXPECT_EQ(m.k2, 0.0);
             EXPECT_EQ(r.ceres.model.center, m.center);
-            // The paper's model, its centre fixed at the image centre, is measurably worse.
+            // The paper's model, its centre fixed at the image centre, is measurably worse (without
+            // the second term that the default fits for a lens this strong, kappa -0.5).
             params.model = MODEL_K1;
+            params.extendStrongLenses = false;
             EstimationReport r0;
             const DivisionModel m0 = estimateDivisionModel(img, params, r0);
             EXPECT_EQ(m0.center, imageCenter(img.size()));
@@ -426,7 +428,22 @@ TEST(CeresRefinement, K1K2CenterFollowsATwoParameterLensToTheCorners)
         EXPECT_LT(err2, 1.0) << "k1k2-center: corners off by " << err2 << " px";
         EXPECT_TRUE(m.isOneToOne(maxRadius(img.size(), m.center)));
         EXPECT_NEAR(r.p, truth.pForImage(img.size()), 0.01);
+        // The default (model k1) fits the second term itself where the lens is strong barrel
+        // (kappa <= -0.4: the last two lenses) and the lines determine it.
+        {
+            EstimationReport rd;
+            const DivisionModel md = estimateDivisionModel(img, EstimationParams(), rd);
+            const double kappa = -lens.p / (1 + lens.p);
+            if (kappa <= -0.4)
+            {
+                EXPECT_EQ(rd.fittedModel, MODEL_K1K2_CENTER);
+                EXPECT_LT(cornerError(md, truth, img.size()), 1.0);
+            }
+            else
+                EXPECT_EQ(rd.fittedModel, MODEL_K1);
+        }
         // Neither one-parameter model reaches the corners.
+        params.extendStrongLenses = false;
         for (int model : { MODEL_K1, MODEL_K1_CENTER })
         {
             params.model = model;
@@ -451,10 +468,11 @@ TEST(CeresRefinement, ExtendedModelsWorkWhateverTheRefineMethod)
     const DivisionModel b = estimateDivisionModel(img, params, rBoth);
     params.refineMethod = REFINE_CERES;
     const DivisionModel c = estimateDivisionModel(img, params, rCeres);
-    // The extended model is Ceres's and does not depend on the one-parameter solver.
-    EXPECT_EQ(a.center, c.center);
-    EXPECT_EQ(b.center, c.center);
-    EXPECT_EQ(a.k1, c.k1);
+    // The extended model is Ceres's and does not depend on the one-parameter solver it starts
+    // from, beyond the solvers' tolerances (two rounds from starts that differ in the last digits).
+    EXPECT_LT(cv::norm(a.center - c.center), 1e-3);
+    EXPECT_LT(cv::norm(b.center - c.center), 1e-3);
+    EXPECT_NEAR(a.k1, c.k1, 1e-6 * std::abs(c.k1));
     // report.newton keeps the paper's fixed-centre fit to compare with, unless Newton was not asked for.
     EXPECT_GT(rNewton.newton.iterations, 0);
     EXPECT_EQ(rNewton.newton.model.center, imageCenter(img.size()));

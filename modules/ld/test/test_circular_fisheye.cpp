@@ -142,9 +142,20 @@ TEST(CircularFisheye, AFullFrameFisheyeOf180DegreesIsSearchedFarEnough)
     EXPECT_TRUE(r.linesFound);
     EXPECT_EQ(r.imageCircleRadius, 0.0); // no black surround: not a circular fisheye
     EXPECT_GT(r.pValues.back(), 6.0 + 1e-9);
-    EXPECT_GT(r.p, 6.0);
-    EXPECT_LT(r.kappa, -0.85);
     EXPECT_TRUE(std::isfinite(m.k1));
+    if (r.fittedModel == MODEL_K1)
+    {
+        EXPECT_GT(r.p, 6.0);
+        EXPECT_LT(r.kappa, -0.85);
+    }
+    else
+    {   // the rule for strong lenses fitted k2 and the centre: an equidistant lens is no division
+        // model, and the second term follows it (refineStage3); its kappa is k1's alone
+        EXPECT_EQ(r.fittedModel, MODEL_K1K2_CENTER);
+        EXPECT_LT(r.kappa, -0.7);
+    }
+    const double raw = patternStraightness(photo, nullptr), corrected = patternStraightness(photo, &m);
+    EXPECT_LT(corrected, 0.15 * raw) << "pattern: " << raw << " px raw, " << corrected << " px corrected";
     // One image in the joint estimate is the same estimate.
     JointEstimationReport jr;
     const DivisionModel j = estimateDivisionModelJoint(std::vector<Mat>{ photo.image }, EstimationParams(), &jr);
