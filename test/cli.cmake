@@ -162,6 +162,10 @@ foreach(case "canny-sigma:-1:canny" "max-lines:2.5:integer" "p-step:abc:expects 
 endforeach()
 ld_cli_test(bad_unknown_option ARGS --rc 2 --stderr "unknown option '--frobnicate'" -- ${CORRECT} ${IN}/cam_0.png --frobnicate)
 ld_cli_test(bad_no_input ARGS --rc 2 --stderr "no input image" -- ${CORRECT})
+# a boolean parameter's switch (it turns it off) is an option like the others
+ld_cli_test(one_parameter ARGS --json -
+  --expect "d['fitted_model'] == 'k1' and near(d['model']['p'], 0.73, 0.01)"
+  -- ${CORRECT} ${IN}/cam_0.png --one-parameter --json - --quiet)
 # the joint estimate fits the extended models too (it refused them before)
 ld_cli_test(joint_extended_model ARGS --json - --expect "[x['fitted_model'] for x in d] == ['k1-center'] * 3"
   --expect "len(set((x['model']['cx'], x['model']['cy']) for x in d)) == 1 and d[0]['model']['cx'] != 319.5"

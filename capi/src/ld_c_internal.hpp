@@ -93,7 +93,7 @@ inline void requireNonNull(const void* p, const char* name)
 
 // ABI rule 2. The smallest accepted size is the struct's first layout; the library copies only
 // what the caller has. ld_report grew (its confidence fields), ld_params too (subpixel_edges,
-// refine_tolerance); the others are at their first.
+// refine_tolerance, then extend_strong_lenses); the others are at their first.
 template <class T>
 inline size_t firstLayoutSize()
 {

@@ -59,6 +59,7 @@ static void test_params(void)
     EXPECT_TRUE(p.min_angle_sep == 2.0 && p.min_distance_sep == 20.0 && p.fast_search == 1);
     EXPECT_TRUE(p.refine_method == LD_REFINE_NEWTON && p.model == LD_MODEL_K1);
     EXPECT_TRUE(p.newton_tolerance == 1e-8 && p.refine_tolerance == 1e-8 && p.subpixel_edges == 1);
+    EXPECT_TRUE(p.extend_strong_lenses == 1);
     EXPECT_TRUE(p.struct_size == sizeof p);
 }
 
@@ -126,6 +127,8 @@ static void test_bad_params(void)
     SPOIL(cross_check_tolerance, INFINITY, LD_ERROR_INVALID_ARGUMENT, "params->cross_check_tolerance");
     SPOIL(subpixel_edges, -1, LD_ERROR_INVALID_ARGUMENT, "params->subpixel_edges");
     SPOIL(refine_tolerance, -1.0, LD_ERROR_OUT_OF_RANGE, "params->refine_tolerance");
+    SPOIL(extend_strong_lenses, 2, LD_ERROR_INVALID_ARGUMENT, "params->extend_strong_lenses must be 0 or 1, got 2");
+    SPOIL(extend_strong_lenses, -1, LD_ERROR_INVALID_ARGUMENT, "params->extend_strong_lenses must be 0 or 1");
     SPOIL(struct_size, 3, LD_ERROR_STRUCT_SIZE, "params->struct_size is 3");
     SPOIL(struct_size, sizeof(ld_params) * 2, LD_ERROR_STRUCT_SIZE, "params->struct_size");
 #undef SPOIL

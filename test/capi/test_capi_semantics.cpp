@@ -230,6 +230,7 @@ TEST(CapiEstimate, EveryParameterReachesTheCore)
     cp.cross_check_tolerance = 1e-3;
     cp.subpixel_edges = 0;
     cp.refine_tolerance = 1e-9;
+    cp.extend_strong_lenses = 0;
     cv::ld::EstimationParams ep;
     ep.cannySigma = 1.5;
     ep.cannyLow = 0.6;
@@ -251,6 +252,7 @@ TEST(CapiEstimate, EveryParameterReachesTheCore)
     ep.crossCheckTolerance = 1e-3;
     ep.subpixelEdges = false;
     ep.refineTolerance = 1e-9;
+    ep.extendStrongLenses = false;
     expectSameEstimate(img, cp, ep);
     cp.fast_search = 1;
     ep.fastSearch = true;
@@ -546,22 +548,33 @@ TEST(CapiParams, ABadValueOfEveryFieldIsNamed)
 TEST(CapiParams, TheFirstLayoutKeepsTheAppendedDefaults)
 {
     // ABI rule 2: a caller built before subpixel_edges and refine_tolerance passes the first
-    // layout's size; what lies past it is never read, and those fields take their defaults.
+    // layout's size, one built before extend_strong_lenses the size that ends at refine_tolerance;
+    // what lies past it is never read (0xcc would be invalid), and those fields take their defaults.
     const size_t first = offsetof(ld_params, cross_check_tolerance) + sizeof(double);
-    ld_params p;
-    std::memset(&p, 0xcc, sizeof p);
-    p.struct_size = first;
-    ASSERT_EQ(ld_params_init(&p), LD_OK);
-    const unsigned char* past = reinterpret_cast<const unsigned char*>(&p) + first;
-    for (size_t i = 0; i < sizeof(ld_params) - first; ++i)
-        EXPECT_EQ(past[i], 0xcc) << "byte " << i << " past the first layout was written";
+    const size_t second = offsetof(ld_params, refine_tolerance) + sizeof(double);
     const cv::Mat img = scene(0.8, cv::Size(320, 240), 3);
     const ld_image v = viewOf(img);
-    ld_model m;
-    m.struct_size = sizeof m;
-    ASSERT_EQ(ld_estimate(&v, &p, &m, nullptr, nullptr), LD_OK) << ld_last_error_message();
     const cv::ld::DivisionModel ref = cv::ld::estimateDivisionModel(img, cv::ld::EstimationParams());
-    EXPECT_EQ(m.k1, ref.k1);
+    ld_params p;
+    for (const size_t size : { first, second })
+    {
+        SCOPED_TRACE(size);
+        std::memset(&p, 0xcc, sizeof p);
+        p.struct_size = size;
+        ASSERT_EQ(ld_params_init(&p), LD_OK);
+        const unsigned char* past = reinterpret_cast<const unsigned char*>(&p) + size;
+        for (size_t i = 0; i < sizeof(ld_params) - size; ++i)
+            EXPECT_EQ(past[i], 0xcc) << "byte " << i << " past the caller's layout was written";
+        if (size == second)
+        {
+            EXPECT_EQ(p.subpixel_edges, 1);
+            EXPECT_EQ(p.refine_tolerance, 1e-8);
+        }
+        ld_model m;
+        m.struct_size = sizeof m;
+        ASSERT_EQ(ld_estimate(&v, &p, &m, nullptr, nullptr), LD_OK) << ld_last_error_message();
+        EXPECT_EQ(m.k1, ref.k1);
+    }
     p.struct_size = first - 8;
     EXPECT_EQ(ld_params_init(&p), LD_ERROR_STRUCT_SIZE);
 }

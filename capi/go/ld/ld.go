@@ -206,6 +206,7 @@ type Params struct {
 	// stage 3: refinement
 	RefineMethod        int     `ld:"refine_method"`
 	Model               int     `ld:"model"`
+	ExtendStrongLenses  bool    `ld:"extend_strong_lenses"` // with Model k1: k2 and the centre too for strong lenses
 	NewtonStep          float64 `ld:"newton_step"`
 	NewtonTolerance     float64 `ld:"newton_tolerance"`
 	RefineTolerance     float64 `ld:"refine_tolerance"` // Ceres's (NewtonTolerance is Newton's)
@@ -241,9 +242,9 @@ func DefaultParams() Params {
 			PMin: float64(c.p_min), PMax: float64(c.p_max), PStep: float64(c.p_step), MinLength: int(c.min_length),
 			MinAngleSep: float64(c.min_angle_sep), MinDistanceSep: float64(c.min_distance_sep),
 			FastSearch: c.fast_search != 0, RefineMethod: int(c.refine_method), Model: int(c.model),
-			NewtonStep: float64(c.newton_step), NewtonTolerance: float64(c.newton_tolerance),
-			RefineTolerance: float64(c.refine_tolerance),
-			MaxIterations:   int(c.max_iterations), CrossCheckTolerance: float64(c.cross_check_tolerance),
+			ExtendStrongLenses: c.extend_strong_lenses != 0, NewtonStep: float64(c.newton_step),
+			NewtonTolerance: float64(c.newton_tolerance), RefineTolerance: float64(c.refine_tolerance),
+			MaxIterations: int(c.max_iterations), CrossCheckTolerance: float64(c.cross_check_tolerance),
 		}
 	})
 	return defaults
@@ -260,6 +261,7 @@ func (p *Params) toC() C.ld_params {
 	c.min_angle_sep, c.min_distance_sep = C.double(p.MinAngleSep), C.double(p.MinDistanceSep)
 	c.fast_search = cBool(p.FastSearch)
 	c.refine_method, c.model = C.int(p.RefineMethod), C.int(p.Model)
+	c.extend_strong_lenses = cBool(p.ExtendStrongLenses)
 	c.newton_step, c.newton_tolerance = C.double(p.NewtonStep), C.double(p.NewtonTolerance)
 	c.refine_tolerance = C.double(p.RefineTolerance)
 	c.max_iterations, c.cross_check_tolerance = C.int(p.MaxIterations), C.double(p.CrossCheckTolerance)

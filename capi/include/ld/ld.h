@@ -194,6 +194,12 @@ typedef struct ld_params {
     int subpixel_edges;           /**< stage 1: 1: sub-pixel edge points (1); 0: pixel centres (paper) */
     double refine_tolerance;      /**< stage 3: Ceres stops when the relative change of p is at most
                                        this (1e-8; newton_tolerance is Newton's) */
+    /* Appended after refine_tolerance (ABI rule 2: a caller whose struct_size ends there keeps its
+     * default). */
+    int extend_strong_lenses;     /**< stage 3, with model LD_MODEL_K1: 1: a strong barrel lens
+                                       (kappa <= -0.4) is also fitted with k2 and the centre, kept
+                                       where the lines determine it (1; needs Ceres); 0: the
+                                       one-parameter model for every lens (paper) */
 } ld_params;
 
 /** Sets every field of *params to its default. params->struct_size must be set first:

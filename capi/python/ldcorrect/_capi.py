@@ -56,6 +56,8 @@ class Params(ctypes.Structure):
         # appended to the first layout (ABI rule 2)
         ("subpixel_edges", c_int),
         ("refine_tolerance", c_double),
+        # appended after refine_tolerance (ABI rule 2)
+        ("extend_strong_lenses", c_int),
     ]
 
 

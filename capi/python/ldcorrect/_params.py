@@ -96,6 +96,7 @@ class Params:
     cross_check_tolerance: float
     subpixel_edges: bool
     refine_tolerance: float
+    extend_strong_lenses: bool
 
     def __init__(self, **overrides: Any) -> None:
         c = _capi.new(_capi.Params)
@@ -129,7 +130,7 @@ class Params:
 
 _PARAM_KINDS = dict(_capi.Params._fields_)
 _PARAM_ENUMS = {"refine_method": RefineMethod, "model": ModelKind}
-_PARAM_BOOLS = ("fast_search", "subpixel_edges")
+_PARAM_BOOLS = ("fast_search", "subpixel_edges", "extend_strong_lenses")
 
 
 @dataclass(frozen=True)

@@ -55,6 +55,7 @@ def test_estimate_with_ceres_and_extended_models(ld, scene_p1):
     ("max_lines", 2.5, TypeError, "max_lines must be an integer"),
     ("max_lines", 2 ** 40, ValueError, "C int"),
     ("fast_search", "yes", TypeError, "fast_search must be True or False"),
+    ("extend_strong_lenses", -1, TypeError, "extend_strong_lenses must be True or False"),
 ])
 def test_bad_parameter_values_are_clear_python_errors(ld, name, value, error, fragment):
     with pytest.raises(error, match=fragment):

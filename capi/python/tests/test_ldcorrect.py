@@ -32,7 +32,8 @@ def test_params_defaults_are_the_papers(ld):
     assert (p.angle_step, p.distance_step) == (0.1, 1.0)
     assert (p.p_min, p.p_max, p.p_step, p.min_length) == (0.0, 3.0, 0.1, 5)
     assert (p.min_angle_sep, p.min_distance_sep, p.fast_search) == (2.0, 20.0, True)
-    assert (p.refine_method, p.model) == (ld.REFINE_NEWTON, ld.MODEL_K1)
+    assert (p.refine_method, p.model, p.extend_strong_lenses) == (ld.REFINE_NEWTON, ld.MODEL_K1, True)
+    assert (p.subpixel_edges, p.refine_tolerance) == (True, 1e-8)
     assert ld.Params(p_max=2.0).p_max == 2.0
     assert ld.Params(p_max=2.0) != p
 
@@ -45,7 +46,7 @@ def test_params_cover_every_parameter_of_the_library(ld):
     from ldcorrect.__main__ import _param_options
 
     infos = ld.param_info()
-    assert len(infos) == len({i.name for i in infos}) >= 23
+    assert len(infos) == len({i.name for i in infos}) >= 24
     defaults = ld.Params()
     fields = dict(ld._capi.Params._fields_)
     options = {field: opt for opt, field, _ in _param_options()}
@@ -68,6 +69,10 @@ def test_params_cover_every_parameter_of_the_library(ld):
     assert (p.subpixel_edges, p.refine_tolerance) == (False, 1e-9)
     with pytest.raises(TypeError, match="subpixel_edges must be True or False"):
         ld.Params(subpixel_edges=2)
+    p = ld.Params(extend_strong_lenses=False)
+    assert p.extend_strong_lenses is False and p._to_c().extend_strong_lenses == 0
+    with pytest.raises(TypeError, match="extend_strong_lenses must be True or False"):
+        ld.Params(extend_strong_lenses=2)
     with pytest.raises(ld.OutOfRangeError, match="params->refine_tolerance"):
         ld.estimate(render(0.0, (64, 48)), refine_tolerance=-1.0)
 

@@ -15,7 +15,7 @@
 //   type     DOUBLE, INT, BOOL or ENUM (cv::ld::ParamType); ENUM is an int of values 0, 1, ...
 //   field    the member of cv::ld::EstimationParams, also its cv::FileStorage key
 //   flag     ld_correct's option (without "--"), and the name validate()'s messages give; for a
-//            BOOL, the switch that turns it off (both booleans are on by default)
+//            BOOL, the switch that turns it off (every boolean is on by default)
 //   cField   the member of ld.h's ld_params (appended ones at its end, ABI rule 2)
 //   def      the default: the paper's Tables 2 and 3 where it gives one
 //   lo, hi   the valid range (LD_PARAM_INF: no bound on that side); rules between parameters are
@@ -73,6 +73,8 @@
       "refinement: newton (Algorithm 2), ceres, or both") \
     X(REFINEMENT, ENUM, model, "model", model, 0, 0, 2, CLOSED, "k1|k1-center|k1k2-center", \
       "model fitted (past k1: needs Ceres)") \
+    X(REFINEMENT, BOOL, extendStrongLenses, "one-parameter", extend_strong_lenses, 1, 0, 1, CLOSED, "", \
+      "k2 and centre too for strong lenses, if determined") \
     X(REFINEMENT, DOUBLE, newtonStep, "newton-step", newton_step, 1e-4, 1e-12, 0.1, CLOSED, "", \
       "Newton: finite-difference step h of E(p)") \
     X(REFINEMENT, DOUBLE, newtonTolerance, "newton-tolerance", newton_tolerance, 1e-8, 0.0, 1.0, CLOSED, "", \

@@ -32,6 +32,7 @@ TEST(Params, DefaultsAreThePapers)
     EXPECT_TRUE(p.fastSearch);
     EXPECT_EQ(p.refineMethod, REFINE_NEWTON);
     EXPECT_EQ(p.model, MODEL_K1);
+    EXPECT_TRUE(p.extendStrongLenses); // not the paper's: k2 and the centre too for strong lenses
     EXPECT_EQ(p.newtonStep, 1e-4);
     EXPECT_EQ(p.newtonTolerance, 1e-8);
     EXPECT_EQ(p.refineTolerance, p.newtonTolerance);
@@ -42,7 +43,7 @@ TEST(Params, DefaultsAreThePapers)
 
 TEST(Params, TableDescribesEveryField)
 {
-    ASSERT_EQ(paramCount(), 23u);
+    ASSERT_EQ(paramCount(), 24u);
     const EstimationParams defaults;
     std::set<std::string> names, flags, cNames;
     int lastStage = PARAM_STAGE_EDGES;
@@ -73,6 +74,15 @@ TEST(Params, TableDescribesEveryField)
     const ParamInfo& sp = paramInfo((size_t)findParam("subpixelEdges"));
     EXPECT_STREQ(sp.flag, "pixel-edges");
     EXPECT_EQ(sp.type, PARAM_TYPE_BOOL);
+    const int es = findParam("extendStrongLenses");
+    ASSERT_EQ(es, findParam("model") + 1) << "right after model, as in EstimationParams";
+    const ParamInfo& esi = paramInfo((size_t)es);
+    EXPECT_STREQ(esi.flag, "one-parameter");
+    EXPECT_STREQ(esi.cName, "extend_strong_lenses");
+    EXPECT_EQ(esi.type, PARAM_TYPE_BOOL);
+    EXPECT_EQ(esi.stage, PARAM_STAGE_REFINEMENT);
+    EXPECT_EQ(esi.defaultValue, 1.0);
+    EXPECT_EQ(findParam("one-parameter"), es);
 }
 
 TEST(Params, SetAndGetThroughTheTable)
@@ -81,14 +91,17 @@ TEST(Params, SetAndGetThroughTheTable)
     setParam(p, (size_t)findParam("maxLines"), 17);
     setParam(p, (size_t)findParam("cannySigma"), 1.25);
     setParam(p, (size_t)findParam("fastSearch"), 0);
+    setParam(p, (size_t)findParam("one-parameter"), 0);
     setParam(p, (size_t)findParam("model"), MODEL_K1K2_CENTER);
     setParam(p, (size_t)findParam("min-length"), 1e30); // clamped into an int, then refused
     EXPECT_EQ(p.maxLines, 17);
     EXPECT_EQ(p.cannySigma, 1.25);
     EXPECT_FALSE(p.fastSearch);
+    EXPECT_FALSE(p.extendStrongLenses);
     EXPECT_EQ(p.model, MODEL_K1K2_CENTER);
     EXPECT_EQ(getParam(p, (size_t)findParam("maxLines")), 17.0);
     EXPECT_EQ(getParam(p, (size_t)findParam("fastSearch")), 0.0);
+    EXPECT_EQ(getParam(p, (size_t)findParam("extendStrongLenses")), 0.0);
     String bad;
     EXPECT_TRUE(validateParams(EstimationParams(), &bad));
     EXPECT_TRUE(bad.empty());
@@ -166,6 +179,7 @@ TEST(Params, FileStorageRoundTrip)
     p.fastSearch = false;
     p.refineMethod = REFINE_BOTH;
     p.model = MODEL_K1_CENTER;
+    p.extendStrongLenses = false;
     p.refineTolerance = 1e-10;
     p.crossCheckTolerance = 0.125;
     for (const char* ext : { ".yml", ".json", ".xml" })
@@ -216,6 +230,7 @@ TEST(Params, FileStorageRefusesBadValuesNamingThem)
         { "maxLines: 2.5", Error::StsParseError, "maxLines must be an integer" },
         { "pStep: fine", Error::StsParseError, "pStep must be a number" },
         { "fastSearch: 2", Error::StsParseError, "fastSearch must be 0 or 1" },
+        { "extendStrongLenses: -1", Error::StsParseError, "extendStrongLenses must be 0 or 1" },
         { "model: k3", Error::StsParseError, "'k3' is not a value of model" },
         { "cannyLow: 0.95", Error::StsBadArg, "cannyLow: parameter canny-low (0.95) must not exceed canny-high" },
     };

@@ -77,6 +77,17 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     // ---- Stage 3: refinement (Algorithm 2; the paper gives no values for these) --------------
     CV_PROP_RW int    refineMethod;    //!< a RefineMethod (REFINE_NEWTON)
     CV_PROP_RW int    model;           //!< a DistortionModelKind (MODEL_K1)
+    /** With model = MODEL_K1 (the paper's one-parameter model): a strong barrel lens (kappa =
+    k1 r_max^2 <= -0.4, where one parameter cannot follow a fisheye or action camera's projection
+    to the corners) is also fitted with k2 and the centre (MODEL_K1K2_CENTER). That model is kept
+    only where the lines determine it (one standard deviation moves no corner by more than 1 px),
+    it straightens lines it was not fitted to better than chance (two-fold cross-validation over
+    the lines, a signed-rank test) and it does not run off; EstimationReport::fittedModel says
+    which model was returned. Needs Ceres (without it the rule does not run). true by default.
+    false (ld_correct --one-parameter): the paper's one-parameter model is returned for every lens
+    (as for exports to tools that take one coefficient). It does not affect a circular fisheye's
+    disc (always MODEL_K1K2_CENTER) nor an explicit model = MODEL_K1_CENTER or MODEL_K1K2_CENTER. */
+    CV_PROP_RW bool   extendStrongLenses;
     CV_PROP_RW double newtonStep;      //!< Newton: h of the finite differences of E(p) (1e-4)
     CV_PROP_RW double newtonTolerance; //!< Newton: TOL, stop when |p_new - p| <= TOL (1e-8)
     /** Ceres (REFINE_CERES, REFINE_BOTH's cross-check, the extended models): stop when the
