@@ -3,6 +3,7 @@
 #include "test_precomp.hpp"
 #include "test_data.hpp"
 #include "synthetic_scene.hpp"
+#include "refinement_pipeline.hpp" // kStrongBarrelKappa
 #include <opencv2/imgcodecs.hpp>
 
 #include <algorithm>
@@ -428,13 +429,17 @@ TEST(CeresRefinement, K1K2CenterFollowsATwoParameterLensToTheCorners)
         EXPECT_LT(err2, 1.0) << "k1k2-center: corners off by " << err2 << " px";
         EXPECT_TRUE(m.isOneToOne(maxRadius(img.size(), m.center)));
         EXPECT_NEAR(r.p, truth.pForImage(img.size()), 0.01);
-        // The default (model k1) fits the second term itself where the lens is strong barrel
-        // (kappa <= -0.4: the last two lenses) and the lines determine it.
+        // The default (model k1) fits the second term itself where the one-parameter estimate says
+        // the lens is strong barrel (kappa <= -0.4: here the second lens; the others' one-parameter
+        // kappas are -0.24 and -0.38, where the rule does not run) and the lines determine it.
         {
-            EstimationReport rd;
+            EstimationReport rd, r1;
             const DivisionModel md = estimateDivisionModel(img, EstimationParams(), rd);
-            const double kappa = -lens.p / (1 + lens.p);
-            if (kappa <= -0.4)
+            EstimationParams one;
+            one.extendStrongLenses = false;
+            estimateDivisionModel(img, one, r1);
+            EXPECT_EQ(r1.fittedModel, MODEL_K1);
+            if (r1.kappa <= cv::ld::detail::kStrongBarrelKappa)
             {
                 EXPECT_EQ(rd.fittedModel, MODEL_K1K2_CENTER);
                 EXPECT_LT(cornerError(md, truth, img.size()), 1.0);
