@@ -128,41 +128,43 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             outcome = stage3(associateAtP0(), a.hough.p0, !searchedToTheTop);
         }
         // A flat score curve: stage 3 from its other peaks too, and the lines choose (flatCurveStarts).
-        std::vector<double> starts{ a.hough.p0 };
-        for (double p : detail::flatCurveStarts(a.hough.pValues, a.hough.scores, a.hough.coarseScores, a.hough.p0,
-                                                params))
-            starts.push_back(p);
-        std::vector<detail::Stage3Outcome> runs;
-        std::vector<std::vector<DetectedLine>> runLines;
-        runs.push_back(std::move(outcome.first));
-        runLines.push_back(std::move(outcome.second));
-        std::vector<double> ran{ starts[0] };
-        for (size_t k = 1; k < starts.size(); ++k)
+        const std::vector<double> others =
+            detail::flatCurveStarts(a.hough.pValues, a.hough.scores, a.hough.coarseScores, a.hough.p0, params);
+        if (!others.empty())
         {
-            std::vector<HoughLine> atStart;
-            detail::scoreAtP(houghInput, starts[k], params, atStart);
-            std::vector<DetectedLine> ls = detail::associate(
-                edges, DivisionModel::fromPWithCenter(starts[k], center, houghInput.rMax), atStart, params);
-            if (ls.empty())
-                continue;
-            try
+            std::vector<detail::Stage3Outcome> runs;
+            std::vector<std::vector<DetectedLine>> runLines;
+            std::vector<double> ran{ a.hough.p0 };
+            runs.push_back(std::move(outcome.first));
+            runLines.push_back(std::move(outcome.second));
+            for (double start : others)
             {
-                auto run = stage3(std::move(ls), starts[k], false);
-                runs.push_back(std::move(run.first));
-                runLines.push_back(std::move(run.second));
-                ran.push_back(starts[k]);
+                std::vector<HoughLine> atStart;
+                detail::scoreAtP(houghInput, start, params, atStart);
+                std::vector<DetectedLine> ls = detail::associate(
+                    edges, DivisionModel::fromPWithCenter(start, center, houghInput.rMax), atStart, params);
+                if (ls.empty())
+                    continue;
+                try
+                {
+                    auto run = stage3(std::move(ls), start, false);
+                    runs.push_back(std::move(run.first));
+                    runLines.push_back(std::move(run.second));
+                    ran.push_back(start);
+                }
+                catch (const cv::Exception& e)
+                {   // this start's lines are not lines: the others stand
+                    if (e.code != Error::StsObjectNotFound)
+                        throw;
+                }
             }
-            catch (const cv::Exception& e)
-            {   // this start's lines are not lines: the others stand
-                if (e.code != Error::StsObjectNotFound)
-                    throw;
-            }
+            const size_t chosen = detail::mostConsistentRun(runs, ran);
+            a.hough.p0 = ran[chosen];
+            outcome = std::make_pair(std::move(runs[chosen]), std::move(runLines[chosen]));
         }
-        const size_t chosen = detail::mostConsistentRun(runs, ran);
-        a.hough.p0 = ran[chosen];
         report.timings.refine += detail::nowMs() - ts;
-        a.out = std::move(runs[chosen]);
-        a.lines = std::move(runLines[chosen]);
+        a.out = std::move(outcome.first);
+        a.lines = std::move(outcome.second);
         return a;
     };
 

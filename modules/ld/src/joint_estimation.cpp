@@ -297,37 +297,41 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         }
         // A flat score curve: stage 3 from its other peaks too, and the lines choose, as for one
         // image (detail::flatCurveStarts).
-        prominence = detail::peakProminence(joint.houghScores, coarseSum());
-        std::vector<double> starts{ p0 };
-        for (double p : detail::flatCurveStarts(joint.pValues, joint.houghScores, coarseSum(), p0, params))
-            starts.push_back(p);
-        std::vector<detail::Stage3Outcome> runs;
-        std::vector<std::vector<detail::ImageLines>> runLines;
-        std::vector<double> ran{ p0 };
-        runs.push_back(std::move(out));
-        runLines.push_back(lines);
-        for (size_t k = 1; k < starts.size(); ++k)
+        const std::vector<double> filled = coarseSum();
+        prominence = detail::peakProminence(joint.houghScores, filled);
+        const std::vector<double> others = detail::flatCurveStarts(joint.pValues, joint.houghScores, filled, p0, params);
+        if (!others.empty())
         {
-            p0 = starts[k];
-            try
+            std::vector<detail::Stage3Outcome> runs;
+            std::vector<std::vector<detail::ImageLines>> runLines;
+            std::vector<double> ran{ p0 };
+            runs.push_back(std::move(out));
+            runLines.push_back(lines);
+            for (double start : others)
             {
-                associateAtP0();
-                runs.push_back(detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                    stage3Params, searchRadius, false));
-                runLines.push_back(lines);
-                ran.push_back(p0);
+                p0 = start;
+                try
+                {
+                    associateAtP0();
+                    runs.push_back(detail::refineStage3(lines, p0, size,
+                                                        Vec2d(joint.pValues.front(), joint.pValues.back()),
+                                                        stage3Params, searchRadius, false));
+                    runLines.push_back(lines);
+                    ran.push_back(p0);
+                }
+                catch (const cv::Exception& e)
+                {   // this start's lines are not lines: the others stand
+                    if (e.code != Error::StsObjectNotFound)
+                        throw;
+                }
             }
-            catch (const cv::Exception& e)
-            {   // this start's lines are not lines: the others stand
-                if (e.code != Error::StsObjectNotFound)
-                    throw;
-            }
+            const size_t chosen = detail::mostConsistentRun(runs, ran);
+            p0 = joint.p0 = ran[chosen];
+            lines = std::move(runLines[chosen]);
+            out = std::move(runs[chosen]);
         }
-        const size_t chosen = detail::mostConsistentRun(runs, ran);
-        p0 = joint.p0 = ran[chosen];
-        lines = std::move(runLines[chosen]);
         joint.timings.refine = detail::nowMs() - t;
-        return std::move(runs[chosen]);
+        return out;
     };
 
     double searchRadius = circle > 0 ? detail::kImageCircleDisc * circle : 0.0;
