@@ -721,9 +721,10 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         minimised again. More rounds were run until the model stopped moving, up to 9: each one
         drops the lines that disagree with the round's model, and a dropped line never comes back,
         so the rounds mostly thinned the evidence (the joint fisheye640 estimate went from 238 lines
-        to 64) while the model moved by less than its uncertainty; measured against the truth, the
-        two rounds are as good or better on every set and model (doc/accuracy.md), at a fifth of
-        the cost. */
+        to 64) while the model moved by less than its uncertainty. Measured against the truth, the
+        two rounds are better for the default and joint estimates of the real sets, and mixed for
+        a single photo's explicit k1-center and k1k2-center and for rendered fisheyes
+        (doc/accuracy.md), at a fifth of the cost. */
         const std::vector<DetectedLine> start = pooled(ext);
         const RefinementResult robust = refineDivisionModelCeres(thinnedForFit(start, kRobustPointStep), refined.model, size,
                                                                  extendedKind, params, robustScale(start, refined.model),
