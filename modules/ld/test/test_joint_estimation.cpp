@@ -107,8 +107,8 @@ TEST_P(JointFewLines, BeatsTheWorstSingleImage)
     // other peaks too, and p0 is the peak the lines chose (detail::flatCurveStarts), named in a note
     const std::vector<double>& s = report.joint.houghScores;
     const size_t best = std::max_element(s.begin(), s.end()) - s.begin();
-    const bool flat = std::any_of(report.joint.warnings.begin(), report.joint.warnings.end(), [](const String& w) {
-        return w.find("the Hough score curve is flat") != String::npos;
+    const bool flat = std::any_of(report.joint.warnings.begin(), report.joint.warnings.end(), [](const String& note) {
+        return note.find("the Hough score curve is flat") != String::npos;
     });
     if (!flat)
         EXPECT_EQ(report.joint.p0, report.joint.pValues[best]);
