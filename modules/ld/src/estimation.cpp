@@ -137,28 +137,17 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             std::vector<double> ran{ a.hough.p0 };
             runs.push_back(std::move(outcome.first));
             runLines.push_back(std::move(outcome.second));
-            for (double start : others)
-            {
+            const size_t chosen = detail::runFromFlatCurveStarts(runs, ran, others, [&](double start) {
                 std::vector<HoughLine> atStart;
                 detail::scoreAtP(houghInput, start, params, atStart);
                 std::vector<DetectedLine> ls = detail::associate(
                     edges, DivisionModel::fromPWithCenter(start, center, houghInput.rMax), atStart, params);
                 if (ls.empty())
-                    continue;
-                try
-                {
-                    auto run = stage3(std::move(ls), start, false);
-                    runs.push_back(std::move(run.first));
-                    runLines.push_back(std::move(run.second));
-                    ran.push_back(start);
-                }
-                catch (const cv::Exception& e)
-                {   // this start's lines are not lines: the others stand
-                    if (e.code != Error::StsObjectNotFound)
-                        throw;
-                }
-            }
-            const size_t chosen = detail::mostConsistentRun(runs, ran);
+                    detail::throwNoLinesFound("no line at this start");
+                auto run = stage3(std::move(ls), start, false);
+                runLines.push_back(std::move(run.second));
+                return std::move(run.first);
+            });
             a.hough.p0 = ran[chosen];
             outcome = std::make_pair(std::move(runs[chosen]), std::move(runLines[chosen]));
         }

@@ -307,25 +307,14 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             std::vector<double> ran{ p0 };
             runs.push_back(std::move(out));
             runLines.push_back(lines);
-            for (double start : others)
-            {
+            const size_t chosen = detail::runFromFlatCurveStarts(runs, ran, others, [&](double start) {
                 p0 = start;
-                try
-                {
-                    associateAtP0();
-                    runs.push_back(detail::refineStage3(lines, p0, size,
-                                                        Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                        stage3Params, searchRadius, false));
-                    runLines.push_back(lines);
-                    ran.push_back(p0);
-                }
-                catch (const cv::Exception& e)
-                {   // this start's lines are not lines: the others stand
-                    if (e.code != Error::StsObjectNotFound)
-                        throw;
-                }
-            }
-            const size_t chosen = detail::mostConsistentRun(runs, ran);
+                associateAtP0();
+                detail::Stage3Outcome run = detail::refineStage3(
+                    lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), stage3Params, searchRadius, false);
+                runLines.push_back(lines);
+                return run;
+            });
             p0 = joint.p0 = ran[chosen];
             lines = std::move(runLines[chosen]);
             out = std::move(runs[chosen]);

@@ -75,6 +75,26 @@ std::vector<double> flatCurveStarts(const std::vector<double>& grid, const std::
     return starts;
 }
 
+size_t runFromFlatCurveStarts(std::vector<Stage3Outcome>& runs, std::vector<double>& ran,
+                              const std::vector<double>& others,
+                              const std::function<Stage3Outcome(double)>& runFrom)
+{
+    for (double start : others)
+    {
+        try
+        {
+            runs.push_back(runFrom(start));
+            ran.push_back(start);
+        }
+        catch (const cv::Exception& e)
+        {   // this start's lines are not lines: the others stand
+            if (e.code != Error::StsObjectNotFound)
+                throw;
+        }
+    }
+    return mostConsistentRun(runs, ran);
+}
+
 size_t mostConsistentRun(std::vector<Stage3Outcome>& runs, const std::vector<double>& starts)
 {
     /* The lines a start associates are those straight at its p; at a wrong p a long edge that

@@ -6,6 +6,7 @@
 #define OPENCV_LD_REFINEMENT_PIPELINE_HPP
 
 #include "precomp.hpp"
+#include <functional>
 
 namespace cv {
 namespace ld {
@@ -116,6 +117,15 @@ std::vector<double> flatCurveStarts(const std::vector<double>& grid, const std::
 //! At most this many starts besides p0 (flatCurveStarts): a flat curve has a maximum of noise
 //! every few steps, and the lines' p lies within the runaway distance of one of the strongest.
 const int kMaxAlternativeStarts = 4;
+
+/** Stage 3 from the other starts of a flat curve (flatCurveStarts): @p runs and @p ran hold the
+run from p0 and its start; @p runFrom(start) associates the lines of one more start and returns
+stage 3's outcome from it (the caller keeps those lines, in the order of the runs). A start whose
+lines are not lines ("no lines found") is left out. Returns the index of the run that
+mostConsistentRun chooses. */
+size_t runFromFlatCurveStarts(std::vector<Stage3Outcome>& runs, std::vector<double>& ran,
+                              const std::vector<double>& others,
+                              const std::function<Stage3Outcome(double)>& runFrom);
 
 /** Of stage 3's runs from the starts @p starts (runs[0] from the grid's best p0, flatCurveStarts
 for the rest), the one whose lines agree best with one distortion: the smallest Birge ratio
