@@ -767,9 +767,10 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 ext = std::move(again);
             }
         }
-        res.error = straightnessError(pooled(ext), res.model);
+        std::vector<DetectedLine> lines = pooled(ext); // the extended model's final lines
+        res.error = straightnessError(lines, res.model);
         res.iterations = iterations;
-        res.error0 = straightnessError(pooled(ext), model0);
+        res.error0 = straightnessError(lines, model0);
         if (!automatic) // asked for: its run is reported, kept or not; the rule's only when kept
             out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
@@ -778,7 +779,6 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         bool determined = true;
         if (automatic && !ranOff)
         {   // kept only where the lines determine it (kMaxExtendedCornerStd)
-            std::vector<DetectedLine> lines = pooled(ext);
             refitAt(lines, res.model);
             Stage3Outcome trial = out;
             trial.chosen = res;
