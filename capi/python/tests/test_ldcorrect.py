@@ -89,7 +89,9 @@ def test_params_reject_unknown_names(ld):
 @pytest.mark.parametrize("p", [0.0, 0.5, 1.0, 2.0])
 def test_estimate_recovers_p(ld, p):
     img = render(p, (320, 240), seed=1)
-    r = ld.estimate(img)
+    # the paper's one-parameter model: by default a strong lens (p >= 0.67) may also get k2 and
+    # the centre where the held-out lines prefer them, as they may by chance on this exact render
+    r = ld.estimate(img, extend_strong_lenses=False)
     assert abs(r.model.p - p) < 0.05
     assert r.report.lines_found
     assert r.model.cx == (320 - 1) / 2 and r.model.cy == (240 - 1) / 2
@@ -118,7 +120,7 @@ def test_unreliable_estimate_says_why(ld):
 
 
 def test_result_contents(ld, scene_p1):
-    r = ld.estimate(scene_p1)
+    r = ld.estimate(scene_p1, extend_strong_lenses=False)  # r_max about the image centre
     rep = r.report
     assert (rep.width, rep.height) == (320, 240)
     assert rep.num_lines == len(r.lines) > 0

@@ -149,19 +149,6 @@ correlation length. Measured: the same estimates on every real set and render as
 point (doc/accuracy.md); every eighth moved the action camera's 0495 back to its one-parameter
 error. */
 const int kRobustPointStep = 4;
-/** The second term that the rule for strong barrel lenses fits (nobody asked for it) must straighten
-the lines it was not fitted to (cross-validation, refineStage3) more than chance would: Wilcoxon's
-signed-rank statistic of the held-out lines' gains beyond this many standard deviations, one-sided
-0.5 %. Strict, since the paper's one-parameter model stands unless the lines clearly want more: a
-needless k2 and centre cost the estimate its precision in p (at p = 4.5 a change of kappa by 0.005
-is 0.15 in p). Ranks and not the mean gain: a few long lines near the corners carry most of the
-squared distance, so the mean's standard error is as large as the mean on exactly the lenses that
-need the term (measured: 3D_L0497, 18 of 18 held-out lines straighter, t = 1.2); and not the bare
-count of lines that gain (a sign test): a joint estimate's many short central lines gain next to
-nothing either way and drown the long ones (8 photos of the action camera: 114 of 202). Measured:
-renders of an exact division model -3.6 to +2.0, the action camera's photos 2.9 to 4.1 (and one
-at 0.8), its joint estimate over 8 photos 3.4. */
-const double kHeldOutZ = 2.576;
 
 /** Wilcoxon's signed-rank statistic of @p d (zeros left out) as a standard normal deviate: positive
 when the positive values outrank the negative ones. Mean ranks for ties. */
@@ -788,16 +775,28 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             determined = trial.cornerStd <= kMaxExtendedCornerStd;
             if (determined)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
-                does (two-fold cross-validation over the lines, alternate lines in each half: a
-                photo's lines are ranked by votes, so both halves span the frame alike). A lens the
-                division model fits exactly (a stereographic one, a render) gains nothing from
-                three more unknowns but their fit to the noise, which a held-out half does not
-                share; a lens one parameter cannot follow bends every line the same way. */
+                does: two-fold cross-validation over the lines, alternate lines in each half (a
+                photo's lines are ranked by votes, so both halves span the frame alike), each
+                held-out line's gain its sum of squared distances under one parameter minus under
+                the extended model, both fitted on the other half. The extension is kept when the
+                gains lean positive by Wilcoxon's signed-rank statistic (z > 0): a choice between two
+                models by their predictive error, not a test that protects the paper's model, since
+                the two mistakes do not cost alike. A needless extension (a lens the division model
+                fits exactly, a stereographic one or a render, whose held-out lines gain only by
+                chance) costs the picture the extended model's own noise, which is determined here
+                within the verdict's corner bound; a refused one costs the one-parameter model's
+                bias, pixels at a fisheye's corners (renders of a 180-degree lens: 6.6 px with
+                one-sided 0.5 %, z > 2.576, against 3.8 px with z > 0, floor 2.2).
+
+                Ranks and not the mean gain: a few long lines near the corners carry most of the
+                squared distance, so the mean's standard error is as large as the mean on exactly
+                the lenses that need the term (measured: 3D_L0497, 18 of 18 held-out lines
+                straighter, t = 1.2); and not the bare count of lines that gain (a sign test): a
+                joint estimate's many short central lines gain next to nothing either way and drown
+                the long ones (8 photos of the action camera: 114 of 202). */
                 std::vector<DetectedLine> half[2];
                 for (size_t j = 0; j < lines.size(); ++j)
                     half[j % 2].push_back(lines[j]);
-                // each held-out line's sum of squared distances, one parameter's minus the
-                // extended model's, against chance (kHeldOutZ)
                 std::vector<double> gain;
                 for (int f = 0; f < 2 && determined; ++f)
                 {
@@ -810,7 +809,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                             gain.push_back((straightnessError({ l }, a.model) - straightnessError({ l }, b.model)) *
                                            (double)l.points.size());
                 }
-                determined = determined && signedRankZ(gain) > kHeldOutZ;
+                determined = determined && signedRankZ(gain) > 0;
             }
         }
         if (automatic && (ranOff || !determined))

@@ -76,7 +76,7 @@ see HoughInput), or about the image's r_max when it is 0. Throws "no lines found
 lines are not straight lines under one distortion. With the one-parameter model asked for and
 Ceres there, a lens with kappa <= kStrongBarrelKappa is fitted with k2 and the centre as well,
 which are kept when they are determined (corner uncertainty at most kMaxExtendedCornerStd),
-straighten more held-out lines than chance would (cross-validation) and the fit does not run off;
+predict held-out lines better than one parameter does (cross-validation) and the fit does not run off;
 Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
 "no lines found": the caller searches up to there and calls again. */

@@ -132,6 +132,11 @@ TEST(Confidence, ARefinementPastTheSearchedRangeIsKept)
     const Mat img = renderDistortedScene(sp, truth);
     EstimationParams params;
     params.fastSearch = false;
+    // The one-parameter stage 3 is what this is about: by default this strong lens (kappa -0.82)
+    // is also fitted with k2 and the centre, kept here since its held-out lines lean (by chance:
+    // the render is an exact division model) towards them, and the one-parameter rules of the
+    // verdict do not apply to that model.
+    params.extendStrongLenses = false;
     EstimationReport r;
     estimateDivisionModel(img, params, &r);
     EXPECT_LT(r.p0, 3.01);
