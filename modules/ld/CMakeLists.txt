@@ -69,6 +69,11 @@ else()
   set(LD_LIBRARY_TYPE STATIC)
 endif()
 add_library(ld ${LD_LIBRARY_TYPE} ${LD_SOURCES} ${LD_HEADERS})
+# Two of the warnings OpenCV's own build adds when ld is built as a contrib module
+# (scripts/build_opencv_contrib.sh), so that the standalone build meets them first.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(ld PRIVATE -Wshadow -Wmissing-declarations)
+endif()
 
 # The Hough row kernels compiled a second time for SSE4.1, chosen at run time on processors that
 # have it (src/hough_kernels_sse41.cpp): x86 with GCC or Clang.

@@ -7,6 +7,8 @@ namespace ld {
 
 namespace detail {
 
+namespace {
+
 /** The single-channel image of an image ld accepts (a view of it when it is gray, else its
 conversion to gray), and in @p scale the factor its values take when converted to CV_32F;
 throws a clear error for anything else. */
@@ -59,6 +61,8 @@ Mat toGray(InputArray image, const char* argName, double& scale)
     }
     return gray;
 }
+
+} // namespace
 
 } // namespace detail
 
@@ -319,10 +323,10 @@ void detectOrientedEdges(InputArray image, OutputArray points, OutputArray orien
     float high = 0.f, low = 0.f;
     if (maxNorm > 0)
     {
-        const float scale = (kHistogramBins - 1) / (float)maxNorm;
-        const std::vector<int> hist = normHistogram(norm, scale);
-        high = percentile(hist, norm.total(), highPercentile, scale, (float)maxNorm);
-        low = percentile(hist, norm.total(), lowPercentile, scale, (float)maxNorm);
+        const float binScale = (kHistogramBins - 1) / (float)maxNorm;
+        const std::vector<int> hist = normHistogram(norm, binScale);
+        high = percentile(hist, norm.total(), highPercentile, binScale, (float)maxNorm);
+        low = percentile(hist, norm.total(), lowPercentile, binScale, (float)maxNorm);
     }
 
     // Non-maximum suppression along the gradient, with the two neighbours interpolated at one

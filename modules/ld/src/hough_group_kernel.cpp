@@ -130,12 +130,12 @@ void prepareGroup(HoughWorker& w, const HoughGeometry& g, const SortedEdges& e, 
         v_int32x4 carryCover = zero, carryReach = zero;
         for (; cell + 4 <= maxHi + 1; cell += 4)
         {
-            v_int32x4 c = v_load(diff + cell);
+            v_int32x4 covered = v_load(diff + cell);
             v_store(diff + cell, zero);
-            c = c + v_extract<3>(zero, c);
-            c = c + v_extract<2>(zero, c) + carryCover;
-            carryCover = v_broadcast_element<3>(c);
-            v_int32x4 r = (c >= vlevel) & one;
+            covered = covered + v_extract<3>(zero, covered);
+            covered = covered + v_extract<2>(zero, covered) + carryCover;
+            carryCover = v_broadcast_element<3>(covered);
+            v_int32x4 r = (covered >= vlevel) & one;
             r = r + v_extract<3>(zero, r);
             r = r + v_extract<2>(zero, r) + carryReach;
             carryReach = v_broadcast_element<3>(r);

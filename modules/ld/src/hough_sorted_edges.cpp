@@ -35,10 +35,10 @@ float SortedEdges::correctAndSort(const CenteredEdges& edges, double k1, const H
             stripeRange(t, begin, end);
             maxR2[t] = kernels.correct(edges, k1, begin, end, corrected);
             int* counts = stripeCounts.data() + (size_t)t * rows;
-            const float* angle = corrected.angle.data();
+            const float* angles = corrected.angle.data();
             for (size_t i = begin; i < end; ++i)
             {
-                int b = (int)(angle[i] / step + 0.5);
+                int b = (int)(angles[i] / step + 0.5);
                 if (b >= rows)
                     b -= rows;
                 bin[i] = b;

@@ -61,8 +61,6 @@ CorrectedScatter scatterOfCorrected(const std::vector<Point2f>& points, const Di
     return s;
 }
 
-} // namespace
-
 /** Sum of squared distances of points to their best line (Equation 10 at its minimum).
 
 The minimiser of sum (cos a x + sin a y + d)^2 is the total-least-squares line through the
@@ -74,6 +72,8 @@ double lineResidual(const std::vector<Point2f>& points, const DivisionModel& mod
     const CorrectedScatter s = scatterOfCorrected(points, model, scratch);
     return smallerEigenvalue(s.sxx, s.sxy, s.syy);
 }
+
+} // namespace
 
 StraightnessEvaluator::StraightnessEvaluator(const std::vector<DetectedLine>& lines, Point2d center) : center_(center)
 {
