@@ -763,7 +763,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         const double shift = cv::norm(res.model.center - center) / rMax;
         const double extRMax = radiusAbout(res.model.center);
         const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
-        bool determined = true;
+        bool keep = true;
         if (automatic && !ranOff)
         {   // kept only where the lines determine it (kMaxExtendedCornerStd)
             refitAt(lines, res.model);
@@ -772,8 +772,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             trial.modelKind = extendedKind;
             trial.rMax = extRMax;
             extendedUncertainty(trial, lines, correlation);
-            determined = trial.cornerStd <= kMaxExtendedCornerStd;
-            if (determined)
+            keep = trial.cornerStd <= kMaxExtendedCornerStd;
+            if (keep)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
                 does: two-fold cross-validation over the lines, alternate lines in each half (a
                 photo's lines are ranked by votes, so both halves span the frame alike), each
@@ -798,21 +798,21 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 for (size_t j = 0; j < lines.size(); ++j)
                     half[j % 2].push_back(lines[j]);
                 std::vector<double> gain;
-                for (int f = 0; f < 2 && determined; ++f)
+                for (int f = 0; f < 2 && keep; ++f)
                 {
                     const RefinementResult a = refineK1(half[f], refined.p);
                     const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), res.model, size,
                                                                         extendedKind, params, 0.0, false, searchRadius);
-                    determined = !runsOff(b.model);
+                    keep = !runsOff(b.model);
                     for (const DetectedLine& l : half[1 - f])
                         if (l.points.size() >= 2)
                             gain.push_back((straightnessError({ l }, a.model) - straightnessError({ l }, b.model)) *
                                            (double)l.points.size());
                 }
-                determined = determined && signedRankZ(gain) > 0;
+                keep = keep && signedRankZ(gain) > 0;
             }
         }
-        if (automatic && (ranOff || !determined))
+        if (automatic && (ranOff || !keep))
             ; // the one-parameter model stays, as asked for; fittedModel says which was returned
         else if (ranOff)
         {

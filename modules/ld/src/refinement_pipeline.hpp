@@ -22,9 +22,10 @@ the corners: fitted to an equidistant or equisolid fisheye projection (r = f the
 theta/2; most fisheyes and action cameras are close to one of them), the best division model leaves
 0.1 % of r_max of residual at kappa = -0.4 (60 degrees from the axis to the corner), about the edge
 points' own noise at r_max = 600 px, growing as kappa^2 beyond (0.2 % at -0.56, 0.4 % at -0.75).
-Such a lens is fitted with k2 and the centre too, where its lines pin them down (refineStage3),
-in one photo or several. A stereographic lens is a division model exactly and stays
-one-parameter: the extended fit must straighten lines it was not fitted to (refineStage3). */
+Such a lens is fitted with k2 and the centre too, in one photo or several, and they are kept where
+its lines determine them and predict held-out lines better than one parameter (refineStage3). A
+stereographic lens is a division model exactly: its held-out lines prefer the extension only by
+chance, and then it costs the extended model's noise. */
 const double kStrongBarrelKappa = -0.4;
 /** The extended model replaces the one-parameter one only while one standard deviation of it moves
 no corner by more than this (px): the verdict's bound on a model's uncertainty
@@ -76,8 +77,9 @@ see HoughInput), or about the image's r_max when it is 0. Throws "no lines found
 lines are not straight lines under one distortion. With the one-parameter model asked for and
 Ceres there, a lens with kappa <= kStrongBarrelKappa is fitted with k2 and the centre as well,
 which are kept when they are determined (corner uncertainty at most kMaxExtendedCornerStd),
-predict held-out lines better than one parameter does (cross-validation) and the fit does not run off;
-Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs past the end of a searched range that
+predict held-out lines better than one parameter does (cross-validation) and the fit does not run
+off; Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
+past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
 "no lines found": the caller searches up to there and calls again. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,

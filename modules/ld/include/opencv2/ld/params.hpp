@@ -81,9 +81,10 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     k1 r_max^2 <= -0.4, where one parameter cannot follow a fisheye or action camera's projection
     to the corners) is also fitted with k2 and the centre (MODEL_K1K2_CENTER). That model is kept
     only where the lines determine it (one standard deviation moves no corner by more than 1 px),
-    it straightens lines it was not fitted to better than chance (two-fold cross-validation over
-    the lines, a signed-rank test) and it does not run off; EstimationReport::fittedModel says
-    which model was returned. Needs Ceres (without it the rule does not run). true by default.
+    it predicts lines it was not fitted to better than one parameter does (two-fold
+    cross-validation over the lines, the sign of a signed-rank statistic) and it does not run off;
+    EstimationReport::fittedModel says which model was returned. Needs Ceres (without it the rule
+    does not run). true by default.
     false (ld_correct --one-parameter): the paper's one-parameter model is returned for every lens
     (as for exports to tools that take one coefficient). It does not affect a circular fisheye's
     disc (always MODEL_K1K2_CENTER) nor an explicit model = MODEL_K1_CENTER or MODEL_K1K2_CENTER. */
