@@ -421,6 +421,48 @@ std::vector<double> zScores(const std::vector<LineEvidence>& ev, double kappa)
     return z;
 }
 
+/** Uncertainty of kappa (then p): the Gauss-Newton variance 2 L sigma^2 / S'' of the sum S of
+squared distances over all lines, at its minimum, scaled by the lines' reduced chi-square when they
+disagree more than their noise explains (the Birge ratio: a lens the model fits imperfectly makes
+each line prefer a slightly different kappa, and the spread of those is the honest error bar). */
+struct OneParameterUncertainty
+{
+    double pStd = std::numeric_limits<double>::infinity();
+    double agreement = 1;      //!< sqrt of the reduced chi-square of the lines' own kappa
+    std::vector<double> lineP; //!< each line's own p (NaN where it has none)
+};
+
+OneParameterUncertainty oneParameterUncertainty(const std::vector<DetectedLine>& lines, const PointsAboutCentre& at,
+                                                double kappa, double correlation)
+{
+    OneParameterUncertainty u;
+    double sigma2 = 0;
+    const std::vector<LineEvidence> ev = lineEvidence(lines, at, kappa, correlation, sigma2);
+    const std::vector<double> z = zScores(ev, kappa);
+    double chi2 = 0;
+    int dof = 0;
+    for (size_t j = 0; j < ev.size(); ++j)
+    {
+        u.lineP.push_back(std::isfinite(ev[j].kappa) ? -ev[j].kappa / (1 + ev[j].kappa)
+                                                     : std::numeric_limits<double>::quiet_NaN());
+        if (std::isfinite(z[j]))
+        {
+            chi2 += z[j] * z[j];
+            ++dof;
+        }
+    }
+    u.agreement = dof > 1 ? std::sqrt(chi2 / (dof - 1)) : 1.0;
+    double s = 0;
+    const double h = 1e-3;
+    for (const DetectedLine& l : lines)
+        s += at.S(l, kappa + h) + at.S(l, kappa - h) - 2 * at.S(l, kappa);
+    const double curvature = s / (h * h);
+    const double kappaStd = curvature > 0 ? std::sqrt(2.0 * correlation * sigma2 / curvature) * std::max(1.0, u.agreement)
+                                          : std::numeric_limits<double>::infinity();
+    u.pStd = kappaStd / ((1 + kappa) * (1 + kappa));
+    return u;
+}
+
 /** The standard deviations of an extended model's unknowns: the Gauss-Newton covariance
 @p scale H^-1 of the sum S of squared distances, with H its Hessian in the normalised unknowns
 (kappa = k1 R^2, the centre / R, k2 R^4; R = r_max about the model's centre) by central
@@ -843,41 +885,14 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     for (ImageLines& im : images)
         refitAt(im.lines, out.chosen.model);
 
-    /* Uncertainty of kappa (then p): the Gauss-Newton variance 2 L sigma^2 / S'' of the sum S of
-    squared distances over all lines, at its minimum, scaled by the lines' reduced chi-square when
-    they disagree more than their noise explains (the Birge ratio: a lens the model fits
-    imperfectly makes each line prefer a slightly different kappa, and the spread of those is the
-    honest error bar). Computed about the image centre; an extended model's unknowns get theirs
-    from its own solver (not here). */
+    // The one-parameter model's uncertainty (oneParameterUncertainty), about the image centre; an
+    // extended model's unknowns get theirs from its own solver.
     {
         const std::vector<DetectedLine> all = pooled(images);
-        const double kappa = refined.model.k1 * rMax * rMax;
-        double sigma2 = 0;
-        const std::vector<LineEvidence> ev = lineEvidence(all, at, kappa, correlation, sigma2);
-        const std::vector<double> z = zScores(ev, kappa);
-        double chi2 = 0;
-        int dof = 0;
-        for (size_t j = 0; j < ev.size(); ++j)
-        {
-            out.lineP.push_back(std::isfinite(ev[j].kappa) ? -ev[j].kappa / (1 + ev[j].kappa)
-                                                           : std::numeric_limits<double>::quiet_NaN());
-            if (std::isfinite(z[j]))
-            {
-                chi2 += z[j] * z[j];
-                ++dof;
-            }
-        }
-        out.agreement = dof > 1 ? std::sqrt(chi2 / (dof - 1)) : 1.0;
-        double s = 0;
-        const double h = 1e-3;
-        for (const DetectedLine& l : all)
-            s += at.S(l, kappa + h) + at.S(l, kappa - h) - 2 * at.S(l, kappa);
-        const double curvature = s / (h * h);
-        const double kappaStd = curvature > 0 ? std::sqrt(2.0 * correlation * sigma2 / curvature) *
-                                                    std::max(1.0, out.agreement)
-                                              : std::numeric_limits<double>::infinity();
-        out.pStd = kappaStd / ((1 + kappa) * (1 + kappa));
-
+        OneParameterUncertainty u = oneParameterUncertainty(all, at, refined.model.k1 * rMax * rMax, correlation);
+        out.lineP = std::move(u.lineP);
+        out.agreement = u.agreement;
+        out.pStd = u.pStd;
         if (out.modelKind != MODEL_K1)
             extendedUncertainty(out, all, correlation);
     }
