@@ -167,11 +167,19 @@ ld_cli_test(one_parameter ARGS --json -
   --expect "d['fitted_model'] == 'k1' and near(d['model']['p'], 0.73, 0.01)"
   -- ${CORRECT} ${IN}/cam_0.png --one-parameter --json - --quiet)
 # the joint estimate fits the extended models too (it refused them before)
-ld_cli_test(joint_extended_model ARGS --json - --expect "[x['fitted_model'] for x in d] == ['k1-center'] * 3"
-  --expect "len(set((x['model']['cx'], x['model']['cy']) for x in d)) == 1 and d[0]['model']['cx'] != 319.5"
-  --stderr "joint p = .*from 3 images, k1 = .*, centre \\([0-9.]+, [0-9.]+\\) \\(k1-center\\)"
-  -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
-     --json - --overwrite)
+if(LD_WITH_CERES)
+  ld_cli_test(joint_extended_model ARGS --json - --expect "[x['fitted_model'] for x in d] == ['k1-center'] * 3"
+    --expect "len(set((x['model']['cx'], x['model']['cy']) for x in d)) == 1 and d[0]['model']['cx'] != 319.5"
+    --stderr "joint p = .*from 3 images, k1 = .*, centre \\([0-9.]+, [0-9.]+\\) \\(k1-center\\)"
+    -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
+       --json - --overwrite)
+else()
+  # without Ceres the extended models are refused up front, saying how to get them
+  ld_cli_test(joint_extended_model_needs_ceres ARGS --rc 2
+    --stderr "the models k1-center and k1k2-center need Ceres, and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON"
+    -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
+       --overwrite)
+endif()
 # several inputs with bad ones among them: the others are still processed, the largest code wins
 ld_cli_test(mixed_inputs ARGS --rc 1 --json -
   --expect "len(d) == 5 and [('model' in x) for x in d] == [True, False, False, False, True]"

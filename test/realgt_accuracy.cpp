@@ -149,8 +149,9 @@ TEST(RealLenses, ActionCamera)
     // one-parameter model that straightens its lines is not the one that fits the whole lens best,
     // and the second term that stage 3 fits for strong lenses follows the lens there (0495, 0497,
     // 0498: 4.83, 4.43, 3.94 px with one parameter). Not every photo beyond 2 floors is flagged yet
-    // (doc/accuracy.md and doc/confidence.md give the figures).
-    expectDistortedSet(runSet(dir), true, false);
+    // (doc/accuracy.md and doc/confidence.md give the figures). A build without Ceres has no second
+    // term, and its worst photo is 0495's 4.83 px: only the median is its target.
+    expectDistortedSet(runSet(dir), ld::haveCeresRefinement(), false);
 }
 
 /* 3D_L0503: a dark photo whose chessboard's short rows score alike at every p, so that the Hough
@@ -250,7 +251,7 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
         // the action camera's joint estimate keeps them, 0.87x (1.25x with one parameter); the
         // fisheye's does not (one standard deviation moves its corners by 1.1 px), 1.04x.
         EXPECT_LE(e, 1.25 * s.floor) << name;
-        if (std::string(name) == "gopro_hero3")
+        if (std::string(name) == "gopro_hero3" && ld::haveCeresRefinement())
         {
             EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER) << name;
         }
@@ -343,7 +344,14 @@ TEST(RealLenses, CircularFisheyeAgainstItsProjection)
     const double med = median(s.errors);
     std::printf("fisheye room: median %.2f px, floor %.2f (%.2fx), no correction %.2f\n", med, s.floor, med / s.floor,
                 s.none);
-    EXPECT_LE(med, 2 * s.floor);
+    if (ld::haveCeresRefinement())
+    {
+        EXPECT_LE(med, 2 * s.floor);
+    }
+    else
+    {   // without Ceres, one parameter: its bias on this projection (measured 2.04 floors here)
+        EXPECT_LE(med, 3 * s.floor);
+    }
     // Joint over the 8 photos: within 1.25 floors, the target for joint estimation.
     ld::JointEstimationReport jr;
     const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
@@ -377,6 +385,8 @@ TEST(RealLenses, JointFullFrameFisheyeFitsTheSecondTerm)
     // One parameter cannot follow an equidistant projection to the corners (kappa about -0.57
     // here: kStrongBarrelKappa): the one-parameter joint estimate measured 2.28 floors on this
     // set, and the joint estimate with k2 and the centre 0.51.
+    if (!ld::haveCeresRefinement())
+        GTEST_SKIP() << "the second term needs Ceres, and this build of ld has none";
     const SetRun& s = runSet(fullFrameFisheyeSet());
     EXPECT_EQ(s.failures, 0);
     ld::JointEstimationReport jr;
