@@ -69,9 +69,18 @@ struct AssociationInput
     std::vector<Point2f> pts;
     std::vector<float> cosAngle, sinAngle;
     double density = 0.0, diagonal = 0.0;
+    /** The order associate reads the points in (SIMD builds; empty otherwise): by square cells of
+    the image, rows of cells, each cell's points in their own order, so that the blocks of
+    consecutive points associate tests together lie close together. cellOrder holds the index in
+    pts of each, padded to whole blocks with the last point again; cellPoints, cellCos and cellSin
+    the points and their cosines and sines in that order; cellIndex the place in it of each point. */
+    std::vector<int> cellOrder, cellIndex;
+    std::vector<Point2f> cellPoints;
+    std::vector<float> cellCos, cellSin;
 
 private:
-    void measureRegion();
+    //! The density and diagonal, and the cell order.
+    void prepare();
 };
 
 //! associateEdgePoints on prepared points; @p params must be valid.
