@@ -163,6 +163,17 @@ private:
     bool wall_;
 };
 
+/** The robust pre-solve (a Cauchy loss per line) only says which lines agree on a model: the
+pipeline drops the lines whose residual at it is over kOutlierFactor (4) times the median, and
+starts the fit of E itself from it, which converges to its own tolerance. The unknowns to 1e-4 of
+their size move each residual by about that fraction, which changes the 4-times test only for a
+line within 1e-4 of its bound. Solving them to 1e-8 instead cost, on building.png, the
+estimate's refinement 21-23 ms against 17-20 (interleaved runs). Every estimate of the real sets
+and the rendered fisheyes, single or joint, is the same but one: the joint estimate of 8 circular
+fisheye renders keeps 167 lines instead of 168, one within that margin of its bound, and measures
+0.60 px instead of 0.48 against its truth (floor 1.59; doc/performance.md). */
+const double kRobustSolveTolerance = 1e-4;
+
 struct SolveOutcome
 {
     double x[4] = { 0, 0, 0, 0 };
@@ -206,8 +217,10 @@ SolveOutcome solve(const std::vector<DetectedLine>& lines, Point2d c0, double R,
     options.max_num_iterations = params.maxIterations;
     // The unknowns are of order 1, so Ceres's relative parameter test works like Newton's
     // |p_new - p| <= TOL. The cost tolerances are tight enough never to stop it first on a
-    // flat but still moving cost (the cross-check needs agreement to 1e-4 in p).
-    options.parameter_tolerance = std::max(params.refineTolerance, 1e-14);
+    // flat but still moving cost (the cross-check needs agreement to 1e-4 in p). The robust
+    // pre-solve stops at kRobustSolveTolerance.
+    options.parameter_tolerance =
+        std::max(params.refineTolerance, robustScale > 0 ? kRobustSolveTolerance : 1e-14);
     options.function_tolerance = 1e-14;
     options.gradient_tolerance = 1e-16;
     options.logging_type = ceres::SILENT;
