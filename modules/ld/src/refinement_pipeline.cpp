@@ -421,6 +421,20 @@ std::vector<double> zScores(const std::vector<LineEvidence>& ev, double kappa)
     return z;
 }
 
+//! The lines' agreement: the square root of the reduced chi-square of @p z (1 with under two).
+double agreementOf(const std::vector<double>& z)
+{
+    double chi2 = 0;
+    int dof = 0;
+    for (double zj : z)
+        if (std::isfinite(zj))
+        {
+            chi2 += zj * zj;
+            ++dof;
+        }
+    return dof > 1 ? std::sqrt(chi2 / (dof - 1)) : 1.0;
+}
+
 /** Uncertainty of kappa (then p): the Gauss-Newton variance 2 L sigma^2 / S'' of the sum S of
 squared distances over all lines, at its minimum, scaled by the lines' reduced chi-square when they
 disagree more than their noise explains (the Birge ratio: a lens the model fits imperfectly makes
@@ -438,20 +452,9 @@ OneParameterUncertainty oneParameterUncertainty(const std::vector<DetectedLine>&
     OneParameterUncertainty u;
     double sigma2 = 0;
     const std::vector<LineEvidence> ev = lineEvidence(lines, at, kappa, correlation, sigma2);
-    const std::vector<double> z = zScores(ev, kappa);
-    double chi2 = 0;
-    int dof = 0;
-    for (size_t j = 0; j < ev.size(); ++j)
-    {
-        u.lineP.push_back(std::isfinite(ev[j].kappa) ? -ev[j].kappa / (1 + ev[j].kappa)
-                                                     : std::numeric_limits<double>::quiet_NaN());
-        if (std::isfinite(z[j]))
-        {
-            chi2 += z[j] * z[j];
-            ++dof;
-        }
-    }
-    u.agreement = dof > 1 ? std::sqrt(chi2 / (dof - 1)) : 1.0;
+    for (const LineEvidence& e : ev)
+        u.lineP.push_back(std::isfinite(e.kappa) ? -e.kappa / (1 + e.kappa) : std::numeric_limits<double>::quiet_NaN());
+    u.agreement = agreementOf(zScores(ev, kappa));
     double s = 0;
     const double h = 1e-3;
     for (const DetectedLine& l : lines)
@@ -595,16 +598,7 @@ void extendedUncertainty(Stage3Outcome& out, const std::vector<DetectedLine>& li
     const double kappaExt = m.k1 * out.rMax * out.rMax;
     double sigma2Ext = 0;
     const std::vector<LineEvidence> evExt = lineEvidence(lines, atExt, kappaExt, correlation, sigma2Ext);
-    const std::vector<double> zExt = zScores(evExt, kappaExt);
-    double chi2Ext = 0;
-    int dofExt = 0;
-    for (double zj : zExt)
-        if (std::isfinite(zj))
-        {
-            chi2Ext += zj * zj;
-            ++dofExt;
-        }
-    out.agreement = dofExt > 1 ? std::sqrt(chi2Ext / (dofExt - 1)) : 1.0;
+    out.agreement = agreementOf(zScores(evExt, kappaExt));
     extendedCovariance(out, lines, 2.0 * correlation * sigma2Ext * std::max(1.0, out.agreement * out.agreement));
 }
 
