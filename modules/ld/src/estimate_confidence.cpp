@@ -261,9 +261,14 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
                                  "use --model k1, or add photos with --joint",
                                  out.modelKind == MODEL_K1_CENTER ? "k1-center" : "k1k2-center", centreSd));
     if (!(report.cornerStd <= kMaxCornerStd))
-        reasons.push_back(format("the model is uncertain: one standard deviation of p (%.3g) moves the corners by "
-                                 "%.1f px%s; add photos with --joint",
-                                 out.pStd, report.cornerStd,
+        reasons.push_back(format("the model is uncertain: one standard deviation of p (%.3g) %s%s; add photos with "
+                                 "--joint",
+                                 out.pStd,
+                                 std::isfinite(report.cornerStd)
+                                     ? format("moves the corners by %.1f px", report.cornerStd).c_str()
+                                     // cornerDisplacement: the changed model has no distorted position for the
+                                     // corner (a pincushion near the fold p = -0.5)
+                                     : "takes the model to one that folds the image before its corners",
                                  ev.lineAgreement > kMaxDisagreement
                                      ? format(" (the lines disagree: each alone wants a different p, spread %.3f, %.1f "
                                               "times what their noise explains; some may be curved, or the lens may "

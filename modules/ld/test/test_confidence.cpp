@@ -3,6 +3,7 @@
 // built to be unanswerable is flagged unreliable.
 #include "test_precomp.hpp"
 #include "synthetic_scene.hpp"
+#include "refinement_pipeline.hpp" // fillReport
 
 #include <opencv2/imgproc.hpp>
 
@@ -99,6 +100,37 @@ TEST(Confidence, AClearSceneIsReliable)
     EXPECT_TRUE(r.reliable) << (r.warnings.empty() ? std::string() : std::string(r.warnings[0]));
     EXPECT_GT(r.evidence.reach, 0.5);
     EXPECT_LT(r.cornerStd, 1.0);
+}
+
+/* A strong pincushion near the fold p = -0.5 (skimage's rocket.jpg gave p = -0.417 +- 0.0078): one
+standard deviation more of kappa leaves the farthest corner without a distorted position, so the
+corner figure is infinite, and the verdict says what that means instead of "inf px". */
+TEST(Confidence, AnUncertaintyReachingTheFoldIsSaidInWords)
+{
+    const Size size(640, 427);
+    const Point2d c = imageCenter(size);
+    const double R = maxRadius(size, c);
+    cv::ld::detail::Stage3Outcome out;
+    out.imageSize = size;
+    out.rMax = R;
+    out.chosen.model = DivisionModel::fromPWithCenter(-0.417, c, R);
+    out.chosen.p = -0.417;
+    out.pStd = 0.0078;
+    EstimationReport r;
+    r.imageSize = size;
+    r.p0 = -0.4;
+    cv::ld::detail::fillReport(r, out, EstimationParams());
+    EXPECT_FALSE(std::isfinite(r.cornerStd));
+    EXPECT_FALSE(r.reliable);
+    const std::string expected = "unreliable: the model is uncertain: one standard deviation of p (0.0078) takes the "
+                                 "model to one that folds the image before its corners; add photos with --joint";
+    bool found = false;
+    for (const String& w : r.warnings)
+    {
+        EXPECT_EQ(std::string(w).find("inf px"), std::string::npos) << w;
+        found = found || std::string(w) == expected;
+    }
+    EXPECT_TRUE(found);
 }
 
 TEST(Confidence, AFisheyeBeyondTheDefaultRangeIsFound)
