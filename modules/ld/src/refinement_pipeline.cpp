@@ -718,8 +718,16 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     /* Past the end of a range that could still grow: the lines want a stronger lens than the Hough
     stage looked at, as when its best p lies at the range's end (nextSearchChunk). The caller may
     search that far and start again (a full-frame fisheye of 180 degrees: p0 5.9 in [0, 6], the
-    lines' p 12; searched to 13, p0 8.7 and p 9.8). */
-    if (ranAway && searchFurther && refined.p > pSearched[1] && pSearched[1] < kMaxSearchedP - 1e-9)
+    lines' p 12; searched to 13, p0 8.7 and p 9.8). So too when the refinement stays within the
+    runaway limit but ends past the range: a fisheye's curve flattens for large p, and its best
+    grid value can lie just inside the range while the curve beyond, never voted, is higher
+    (fisheye640: p0 2.9 of [0, 3], the lines' p 3.95; searched on, p0 4.3 and p 3.97; rendered
+    180 and 190 degree lenses: 5.5 and 29.6 px at their worst photos before, 2.2 and 3.0 after).
+    The Hough curve then has its say beyond the range, as it has inside it. Only the lines'
+    evidence starts it, not the curve's shape: the curve of an image of noise rises with p (the
+    skimage text photo's, the unit tests' random images'), and chasing its top would search to
+    kMaxSearchedP and find "lines" there. */
+    if (searchFurther && refined.p > pSearched[1] && pSearched[1] < kMaxSearchedP - 1e-9)
     {   // (beyond kMaxSearchedP too: the search goes to its top, and a full-frame fisheye beyond the
         // reach of p is then estimated in the frame's inscribed disc, estimation.cpp)
         out.searchFurtherTo = refined.p;

@@ -149,11 +149,14 @@ TEST(Confidence, AFisheyeBeyondTheDefaultRangeIsFound)
     EXPECT_FALSE(r.evidence.atRangeEnd);
 }
 
-TEST(Confidence, ARefinementPastTheSearchedRangeIsKept)
+TEST(Confidence, ARefinementPastTheSearchedRangeSearchesOn)
 {
     // A facade at p = 4.5 whose score curve has a flat top below p = 3: p0 = 2.9 is inside the
-    // default range (so the range does not grow) and the refinement walks to the lines' p, past
-    // p_max. That is no runaway (it failed with "no lines found" before); it is flagged.
+    // default range (so the range does not grow from the curve alone) and the refinement walks to
+    // the lines' p, past p_max. That is no runaway (it failed with "no lines found" once). The lines
+    // wanting a p the Hough stage never voted, the search goes on up to there and stage 3 starts
+    // again from the grid's best of the longer curve (it stopped at p0 = 2.9 and was flagged as a
+    // move far from p0, before): p0 and p now agree, and the estimate is reliable.
     SyntheticSceneParams sp;
     sp.kind = SCENE_FACADE;
     sp.p = 4.5;
@@ -171,14 +174,12 @@ TEST(Confidence, ARefinementPastTheSearchedRangeIsKept)
     params.extendStrongLenses = false;
     EstimationReport r;
     estimateDivisionModel(img, params, &r);
-    EXPECT_LT(r.p0, 3.01);
+    EXPECT_GT(r.evidence.pSearchedMax, 4.5); // searched past the default p_max = 3
+    EXPECT_NEAR(r.p0, 4.5, 0.15);
     EXPECT_NEAR(r.p, 4.5, 0.1);
-    // it moved far from its Hough value: flagged, saying so
-    EXPECT_FALSE(r.reliable);
-    bool said = false;
     for (const String& w : r.warnings)
-        said |= w.find("the refinement moved p from the Hough value") != std::string::npos;
-    EXPECT_TRUE(said);
+        EXPECT_EQ(std::string(w).find("the refinement moved p"), std::string::npos) << w;
+    EXPECT_TRUE(r.reliable) << (r.warnings.empty() ? std::string() : std::string(r.warnings[0]));
 }
 
 } // namespace
