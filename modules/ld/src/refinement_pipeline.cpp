@@ -721,8 +721,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     lines' p 12; searched to 13, p0 8.7 and p 9.8). So too when the refinement stays within the
     runaway limit but ends past the range: a fisheye's curve flattens for large p, and its best
     grid value can lie just inside the range while the curve beyond, never voted, is higher
-    (fisheye640: p0 2.9 of [0, 3], the lines' p 3.95; searched on, p0 4.3 and p 3.97; rendered
-    180 and 190 degree lenses: 5.5 and 29.6 px at their worst photos before, 2.2 and 3.0 after).
+    (fisheye640: p0 2.9 of [0, 3], the lines' p 3.95; searched on, p0 4.3 and p 3.97; a rendered
+    190 degree lens: 29.6 px at its worst photo before, 3.0 after).
     The Hough curve then has its say beyond the range, as it has inside it. Only the lines'
     evidence starts it, not the curve's shape: the curve of an image of noise rises with p (the
     skimage text photo's, the unit tests' random images'), and chasing its top would search to
