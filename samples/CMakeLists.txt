@@ -48,14 +48,17 @@ endif()
 # The accuracy benchmark on real lenses with a calibrated truth (doc/accuracy.md), and the
 # figures it computes as a small library that the real-lens accuracy tests share.
 find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
-add_library(ld_realgt_eval STATIC realgt_eval.cpp realgt_eval.hpp)
+add_library(ld_realgt_eval STATIC realgt_eval.cpp realgt_eval.hpp relens.cpp relens.hpp)
 target_include_directories(ld_realgt_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ld_realgt_eval PUBLIC ld opencv_calib3d)
 add_executable(ld_eval_real ld_eval_real.cpp)
 target_link_libraries(ld_eval_real PRIVATE ld_realgt_eval opencv_imgcodecs)
+# A calibrated set seen through another lens (relens.hpp): lenses the project has no photos of.
+add_executable(ld_make_relensed_set ld_make_relensed_set.cpp)
+target_link_libraries(ld_make_relensed_set PRIVATE ld_realgt_eval opencv_imgcodecs)
 
 # --version of every program: the project's version.
-foreach(t ld_correct ld_video ld_eval_real)
+foreach(t ld_correct ld_video ld_eval_real ld_make_relensed_set)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE LD_VERSION="${PROJECT_VERSION}")
   endif()

@@ -177,7 +177,7 @@ Options parseCommandLine(int argc, char** argv)
         {
             o.params.model = args.choice<int>(
                 { { "k1", ld::MODEL_K1 }, { "k1-center", ld::MODEL_K1_CENTER },
-                  { "k1k2-center", ld::MODEL_K1K2_CENTER } });
+                  { "k1k2-center", ld::MODEL_K1K2_CENTER }, { "k1k2", ld::MODEL_K1K2 } });
             continue;
         }
         auto path = paths.find(name);

@@ -69,7 +69,8 @@ void printHelp(Options& o)
     }
     std::printf(
         "  --refine M          refinement: newton (Algorithm 2), ceres, or both (cross-check)   (newton)\n"
-        "  --model M           k1, k1-center or k1k2-center (models past k1 need Ceres)      (k1)\n"
+        "  --model M           k1, k1-center, k1k2-center or k1k2 (k1 and k2 about the image\n"
+        "                      centre); models past k1 need Ceres                          (k1)\n"
         "  --exhaustive-search vote at every p of the grid (the paper's Algorithm 1) instead\n"
         "                      of the coarse-to-fine search, which finds the same p0 at under\n"
         "                      half the cost but leaves unvisited p out of --score-plot  (off)\n"
@@ -77,7 +78,9 @@ void printHelp(Options& o)
         "  --pixel-edges       edge points at pixel centres (the paper) instead of sub-pixel (off)\n"
         "  --one-parameter     with --model k1, the one-parameter model for every lens; by\n"
         "                      default a strong barrel lens (kappa <= -0.4) is also fitted with\n"
-        "                      k2 and the centre, kept where its lines determine them (Ceres) (off)\n\n"
+        "                      k2 and the centre, and a --joint estimate of any other lens with\n"
+        "                      k2, kept where the lines determine them and predict held-out\n"
+        "                      lines (photos) better (Ceres)                               (off)\n\n"
         "Exit codes: 0 success; 1 an input could not be read or an output written; 2 bad command\n"
         "line or parameter; 3 no lines found; 4 unreliable estimate with --require-reliable; 5 an\n"
         "output was refused (it exists and --overwrite was not given, it is an input, or two inputs\n"

@@ -7,6 +7,8 @@ std::string modelFigure(const cv::ld::DivisionModel& m, int fittedModel)
 {
     if (fittedModel == cv::ld::MODEL_K1)
         return cv::format("k1 = %.6g", m.k1);
+    if (fittedModel == cv::ld::MODEL_K1K2)
+        return cv::format("k1 = %.6g, k2 = %.6g (k1k2)", m.k1, m.k2);
     const std::string centre = cv::format("centre (%.1f, %.1f)", m.center.x, m.center.y);
     if (fittedModel == cv::ld::MODEL_K1_CENTER)
         return cv::format("k1 = %.6g, %s (k1-center)", m.k1, centre.c_str());

@@ -117,8 +117,7 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
         }
         j.endObject();
         j.key("refined_by").value(rep.refinedBy == ld::REFINE_CERES ? "ceres" : "newton");
-        j.key("fitted_model").value(rep.fittedModel == ld::MODEL_K1 ? "k1"
-                                    : rep.fittedModel == ld::MODEL_K1_CENTER ? "k1-center" : "k1k2-center");
+        j.key("fitted_model").value(std::string(ld::distortionModelName(rep.fittedModel)));
         j.key("uncertainty").beginObject();
         j.key("p_std").value(rep.pStd);
         j.key("kappa_std").value(rep.kappaStd);

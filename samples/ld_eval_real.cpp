@@ -26,7 +26,7 @@ using namespace cv;
 using namespace ld_realgt;
 
 const char* kUsage =
-    "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center]\n"
+    "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -92,8 +92,10 @@ bool parse(int argc, char** argv, Options& o)
                 o.model = ld::MODEL_K1_CENTER;
             else if (v == "k1k2-center")
                 o.model = ld::MODEL_K1K2_CENTER;
+            else if (v == "k1k2")
+                o.model = ld::MODEL_K1K2;
             else
-                throw std::invalid_argument("--model must be k1, k1-center or k1k2-center, got '" + v + "'");
+                throw std::invalid_argument("--model must be k1, k1-center, k1k2-center or k1k2, got '" + v + "'");
         }
         else if (!a.empty() && a[0] == '-')
             throw std::invalid_argument("unknown option " + a);

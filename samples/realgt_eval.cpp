@@ -216,6 +216,8 @@ TruthSet TruthSet::load(const std::string& folder)
     t.dist = readNumbers(root["dist"], file, "dist");
     if (t.fisheye && t.dist.size() != 4)
         malformed(file, "a fisheye truth needs 4 coefficients in 'dist'");
+    if (root["rms"].isReal())
+        t.rms = (double)root["rms"];
     if (!root["coverage_radius_fraction"].empty())
         t.coverageFraction = (double)root["coverage_radius_fraction"];
     int cols = 0;
@@ -264,6 +266,26 @@ std::vector<Point2d> TruthSet::undistort(const std::vector<Point2d>& pts) const
     else
         undistortPoints(src, dst, Km, Mat(dist), noArray(), Km, crit);
     dst.reshape(2, (int)pts.size()).copyTo(out);
+    return out;
+}
+
+std::vector<Point2d> TruthSet::project(const std::vector<Point2d>& rays) const
+{
+    std::vector<Point2d> out;
+    if (rays.empty())
+        return out;
+    Mat dst;
+    if (fisheye)
+        fisheye::distortPoints(Mat(rays, true), dst, Mat(K), Mat(dist));
+    else
+    {
+        std::vector<Point3d> objects;
+        objects.reserve(rays.size());
+        for (const Point2d& r : rays)
+            objects.emplace_back(r.x, r.y, 1.0);
+        projectPoints(objects, Vec3d(0, 0, 0), Vec3d(0, 0, 0), Mat(K), Mat(dist), dst);
+    }
+    dst.reshape(2, (int)rays.size()).copyTo(out);
     return out;
 }
 

@@ -33,12 +33,16 @@ struct TruthSet
     cv::Matx33d K;
     std::vector<double> dist;
     double coverageFraction = 1.0; //!< where the calibration corners reach (of the farthest corner)
+    double rms = 0;                //!< the calibration's RMS reprojection error (px)
     std::vector<Photo> photos;
 
     //! Reads `folder`/gt.json; throws std::runtime_error saying what is missing or malformed.
     static TruthSet load(const std::string& folder);
     //! The truth's undistortion of pixel positions, in pixels of the camera matrix K (P = K).
     std::vector<cv::Point2d> undistort(const std::vector<cv::Point2d>& pts) const;
+    //! The truth's projection of rays, given as normalised undistorted coordinates (x/z, y/z), to
+    //! pixel positions: the inverse of undistort up to K.
+    std::vector<cv::Point2d> project(const std::vector<cv::Point2d>& rays) const;
 };
 
 /** The whole-image model error of README figure 1 for one model.

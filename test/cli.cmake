@@ -173,10 +173,15 @@ if(LD_WITH_CERES)
     --stderr "joint p = .*from 3 images, k1 = .*, centre \\([0-9.]+, [0-9.]+\\) \\(k1-center\\)"
     -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
        --json - --overwrite)
+  # k1 and k2 about the image centre: the centre stays where it is
+  ld_cli_test(model_k1k2 ARGS --json - --expect "d['fitted_model'] == 'k1k2' and d['model']['cx'] == 319.5"
+    --expect "d['model']['k2'] != 0 and near(d['model']['p'], 0.73, 0.05)"
+    --stderr "k1 = .*, k2 = .* \\(k1k2\\)"
+    -- ${CORRECT} ${IN}/cam_0.png --model k1k2 --json - -o ${W}/model_k1k2.png --overwrite)
 else()
   # without Ceres the extended models are refused up front, saying how to get them
   ld_cli_test(joint_extended_model_needs_ceres ARGS --rc 2
-    --stderr "the models k1-center and k1k2-center need Ceres, and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON"
+    --stderr "the models k1-center, k1k2-center and k1k2 need Ceres, and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON"
     -- ${CORRECT} --joint ${IN}/few_0.png ${IN}/few_1.png ${IN}/few_2.png --model k1-center -o ${W}/joint_centre/
        --overwrite)
 endif()

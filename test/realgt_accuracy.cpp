@@ -6,6 +6,7 @@
 
 #include "fisheye_room.hpp"
 #include "realgt_eval.hpp"
+#include "relens.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -301,15 +302,14 @@ namespace {
 an equidistant lens of 190 degrees (r = f theta, no division model), its image circle at 0.72 of
 the half diagonal, cut by the frame's top and bottom; its best one-parameter division model has
 its singular circle inside the frame (kappa = -2.08), so no p expresses it. Written once per run. */
-/** Renders @p count photos of @p params into a folder named after @p tag (and this process) in the
-temporary directory, removed when the tests end. */
-std::string writeRenderedSet(const std::string& tag, const ld::FisheyeRoomParams& params, int count)
+//! A folder named after @p tag (and this process) in the temporary directory, removed when the
+//! tests end.
+std::string temporarySetFolder(const std::string& tag)
 {
     static std::vector<std::filesystem::path> written;
     const std::filesystem::path d =
         std::filesystem::temp_directory_path() / ("ld_" + tag + "_" + std::to_string((long)getpid()));
     std::filesystem::create_directories(d);
-    ld::writeFisheyeRoomSet(d.string(), params, count);
     if (written.empty())
         std::atexit([] {
             std::error_code ec;
@@ -318,6 +318,14 @@ std::string writeRenderedSet(const std::string& tag, const ld::FisheyeRoomParams
         });
     written.push_back(d);
     return d.string();
+}
+
+//! Renders @p count photos of @p params into a temporarySetFolder.
+std::string writeRenderedSet(const std::string& tag, const ld::FisheyeRoomParams& params, int count)
+{
+    const std::string d = temporarySetFolder(tag);
+    ld::writeFisheyeRoomSet(d, params, count);
+    return d;
 }
 
 const std::string& fisheyeRoomSet()
@@ -402,4 +410,132 @@ TEST(RealLenses, JointFullFrameFisheyeFitsTheSecondTerm)
     ld::JointEstimationReport jrCentre;
     ld::estimateDivisionModelJoint(s.images, k1, &jrCentre);
     EXPECT_NE(jrCentre.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER);
+}
+
+namespace {
+
+/** The action camera's set seen through a pinhole lens of radial coefficients @p k1, @p k2 over 100
+degrees across the diagonal (relens.hpp), written once per test program; "" without the set. */
+std::string relensedSet(double k1, double k2)
+{
+    static std::map<std::pair<double, double>, std::string> sets;
+    auto it = sets.find({ k1, k2 });
+    if (it != sets.end())
+        return it->second;
+    const std::string source = setFolder("gopro_hero3");
+    std::string dir;
+    if (!source.empty())
+    {
+        const TruthSet truth = TruthSet::load(source);
+        TargetLens lens;
+        lens.k1 = k1;
+        lens.k2 = k2;
+        lens.diagonalFovDeg = 100;
+        Relensing r = relens(truth, lens);
+        dir = temporarySetFolder(format("relensed_%g_%g", k1, k2));
+        for (Photo& p : r.truth.photos)
+        {
+            const Mat photo = imread(source + "/" + p.file, IMREAD_UNCHANGED);
+            EXPECT_FALSE(photo.empty()) << p.file;
+            p.file = std::filesystem::path(p.file).stem().string() + ".png";
+            EXPECT_TRUE(imwrite(dir + "/" + p.file, relensPhoto(r, photo)));
+        }
+        writeTruth(r.truth, dir + "/gt.json", "test");
+    }
+    return sets[{ k1, k2 }] = dir;
+}
+
+} // namespace
+
+TEST(RealLenses, ReLensingMapsThroughBothTruths)
+{
+    // The new set's corners and pixels, checked against OpenCV's own undistortion of the new
+    // lens (cv::undistortPoints), not against relens's radial inversion.
+    LD_REALGT_SET(source, "gopro_hero3");
+    const TruthSet truth = TruthSet::load(source);
+    TargetLens lens;
+    lens.k1 = -0.1;
+    lens.diagonalFovDeg = 100;
+    const Relensing r = relens(truth, lens);
+    EXPECT_NEAR(r.diagonalFovDeg, 100.0, 1e-6);
+    EXPECT_EQ(r.truth.imageSize, truth.imageSize);
+    EXPECT_EQ(r.truth.dist, (std::vector<double>{ -0.1, 0, 0, 0, 0 }));
+    auto rays = [](const TruthSet& t, const std::vector<Point2d>& px) {
+        std::vector<Point2d> out;
+        for (const Point2d& u : t.undistort(px))
+            out.emplace_back((u.x - t.K(0, 2)) / t.K(0, 0), (u.y - t.K(1, 2)) / t.K(1, 1));
+        return out;
+    };
+    int photosWithCorners = 0;
+    for (size_t i = 0; i < truth.photos.size(); ++i)
+    {
+        const Photo& a = truth.photos[i];
+        const Photo& b = r.truth.photos[i];
+        if (b.corners.empty())
+            continue;
+        ++photosWithCorners;
+        ASSERT_EQ(a.corners.size(), b.corners.size());
+        const std::vector<Point2d> ra = rays(truth, a.corners), rb = rays(r.truth, b.corners);
+        for (size_t k = 0; k < ra.size(); ++k)
+            EXPECT_LT(norm(ra[k] - rb[k]), 1e-6) << a.file << " corner " << k;
+    }
+    EXPECT_GT(photosWithCorners, 0);
+    // Pixels of the new frame, through the new lens's undistortion and the source's projection,
+    // land where the maps say.
+    std::vector<Point2d> px;
+    for (int y = 0; y < truth.imageSize.height; y += 37)
+        for (int x = 0; x < truth.imageSize.width; x += 41)
+            px.emplace_back(x, y);
+    const std::vector<Point2d> src = truth.project(rays(r.truth, px));
+    for (size_t k = 0; k < px.size(); ++k)
+    {
+        const Point2f m(r.mapX.at<float>((int)px[k].y, (int)px[k].x), r.mapY.at<float>((int)px[k].y, (int)px[k].x));
+        EXPECT_LT(norm(Point2d(m) - src[k]), 1e-3) << "pixel " << px[k];
+    }
+    // A lens that folds inside the frame, and more field than the source shows, are refused.
+    lens.k1 = -0.5;
+    EXPECT_THROW(relens(truth, lens), std::invalid_argument);
+    lens.k1 = 0;
+    lens.diagonalFovDeg = 170;
+    EXPECT_THROW(relens(truth, lens), std::invalid_argument);
+}
+
+TEST(RealLenses, ReLensedNullLensReadsAsNull)
+{
+    // The null control's target on a lens without distortion: |p| <= 0.05 on every photo
+    // (measured: at most 0.028), and the joint estimate of 8 photos within 0.3 px of the truth.
+    const std::string dir = relensedSet(0, 0);
+    if (dir.empty())
+        GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
+    const SetRun& s = runSet(dir);
+    EXPECT_EQ(s.failures, 0);
+    for (size_t i = 0; i < s.ps.size(); ++i)
+        EXPECT_LE(std::abs(s.ps[i]), 0.05) << s.truth.photos[s.photo[i]].file;
+    const SetRun& eight = runSet(dir, 8);
+    const ld::DivisionModel m = ld::estimateDivisionModelJoint(eight.images);
+    EXPECT_LE(wholeImageError(eight.truth, m).rmsPx, 0.3);
+}
+
+TEST(RealLenses, ReLensedMildLensesJointReachTheFloor)
+{
+    /* Rectilinear lenses whose distortion is OpenCV's polynomial, which no one-parameter division
+    model is: the joint estimate over 8 photos within 1.25 floors. With one parameter it measured
+    1.54x (barrel, k1 = -0.1) and 1.11x (pincushion, k1 = 0.05); with k2 about the image centre,
+    which the joint estimate fits and keeps for such lenses (kSecondTermPhotos), 0.23x and 0.66x. */
+    for (double k1 : { -0.1, 0.05 })
+    {
+        const std::string dir = relensedSet(k1, 0);
+        if (dir.empty())
+            GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
+        const SetRun& s = runSet(dir, 8);
+        ld::JointEstimationReport jr;
+        const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
+        const double e = wholeImageError(s.truth, m).rmsPx;
+        std::printf("k1 = %g: joint over %zu photos %.2f px, floor %.2f (%.2fx), model %s\n", k1, s.images.size(), e,
+                    s.floor, e / s.floor, ld::distortionModelName(jr.joint.fittedModel).c_str());
+        if (!ld::haveCeresRefinement())
+            continue; // the second term needs Ceres: the one-parameter figures above are the paper's
+        EXPECT_LE(e, 1.25 * s.floor) << "k1 = " << k1;
+        EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2) << "k1 = " << k1;
+    }
 }

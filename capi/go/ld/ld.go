@@ -368,7 +368,7 @@ type Report struct {
 	TimeRefineMs, TimeTotalMs                      float64
 	// How far to trust the estimate (doc/confidence.md); the reasons are in Result.Warnings.
 	RefinedBy   int     // the refine method whose solver produced the model (0 Newton, 1 Ceres)
-	FittedModel int     // the model kind returned (0 k1 after a fallback, 1 k1-center, 2 k1k2-center)
+	FittedModel int     // the model kind returned (0 k1 after a fallback, 1 k1-center, 2 k1k2-center, 3 k1k2)
 	PStd        float64 // standard deviation of p
 	CornerPx    float64 // what one PStd moves the farthest corner by, px
 	Reach       float64 // how far the lines reach, fraction of r_max

@@ -157,7 +157,8 @@ typedef enum ld_refine_method {
 typedef enum ld_model_kind {
     LD_MODEL_K1 = 0,          /**< one-parameter division model about the image centre (paper) */
     LD_MODEL_K1_CENTER = 1,   /**< k1 and the distortion centre */
-    LD_MODEL_K1K2_CENTER = 2  /**< k1, k2 and the distortion centre */
+    LD_MODEL_K1K2_CENTER = 2, /**< k1, k2 and the distortion centre */
+    LD_MODEL_K1K2 = 3         /**< k1 and k2 about the image centre */
 } ld_model_kind;
 
 /** Every parameter of the estimation. ld_params_init sets the paper's defaults (Tables 2 and 3,
@@ -197,10 +198,11 @@ typedef struct ld_params {
     /* Appended after refine_tolerance (ABI rule 2: a caller whose struct_size ends there keeps its
      * default). */
     int extend_strong_lenses;     /**< stage 3, with model LD_MODEL_K1: 1: a strong barrel lens
-                                       (kappa <= -0.4) is also fitted with k2 and the centre, kept
-                                       where the lines determine it and it predicts held-out lines
-                                       better (1; needs Ceres); 0: the one-parameter model for
-                                       every lens (paper) */
+                                       (kappa <= -0.4) is also fitted with k2 and the centre, and
+                                       a joint estimate of any other lens with k2 about the image
+                                       centre, kept where the lines determine it and it predicts
+                                       held-out lines (photos) better (1; needs Ceres); 0: the
+                                       one-parameter model for every lens (paper) */
 } ld_params;
 
 /** Sets every field of *params to its default. params->struct_size must be set first:
@@ -267,7 +269,8 @@ typedef struct ld_report {
                                       warnings (ld_result_warning) */
     double center_std_x;         /**< standard deviation of the centre, px (extended models; 0 for k1) */
     double center_std_y;
-    double k2_std;               /**< standard deviation of k2 (LD_MODEL_K1K2_CENTER; 0 otherwise) */
+    double k2_std;               /**< standard deviation of k2 (LD_MODEL_K1K2_CENTER, LD_MODEL_K1K2; 0
+                                      otherwise) */
     /* Appended (ABI rule 2). A circular fisheye: its singular circle lies inside the frame, so it
      * has no p (p and p_std are NaN) and kappa describes it; p0 and the Hough curve are then p
      * about search_radius, the disc of the image circle the estimate used. */
@@ -410,9 +413,10 @@ typedef struct ld_joint_result ld_joint_result;
  * distortion): the lines of every image feed one estimate (cv::ld::estimateDivisionModelJoint).
  * The p grid is always searched in full (params->fast_search is ignored). With LD_MODEL_K1 and two
  * images or more, a strong barrel lens (kappa = k1 r_max^2 <= -0.4) is fitted with k2 and the
- * centre too, kept where the lines determine them (report->fitted_model says which model was
- * returned); LD_MODEL_K1_CENTER and LD_MODEL_K1K2_CENTER fit that model (they need Ceres: else
- * LD_ERROR_NOT_IMPLEMENTED). One image gives the model ld_estimate gives.
+ * centre too, and any other lens with k2 about the image centre (LD_MODEL_K1K2), kept where the
+ * lines determine them and predict the other photos' lines better (report->fitted_model says which
+ * model was returned); LD_MODEL_K1_CENTER, LD_MODEL_K1K2_CENTER and LD_MODEL_K1K2 fit that model
+ * (they need Ceres: else LD_ERROR_NOT_IMPLEMENTED). One image gives the model ld_estimate gives.
  *
  * @param images array of `count` (>= 1) pointers to images of one size, each as ld_estimate takes.
  * @param params NULL for the defaults.

@@ -33,7 +33,7 @@ from ._estimate import JointResult, Line, Report, Result, estimate, estimate_joi
 from ._exports import OpenCVCamera, export_opencv, save_opencv_export
 from ._loader import library_path, version, version_info
 from ._model import Model, distort_points, undistort_points
-from ._params import (MODEL_K1, MODEL_K1_CENTER, MODEL_K1K2_CENTER, REFINE_BOTH, REFINE_CERES, REFINE_NEWTON,
+from ._params import (MODEL_K1, MODEL_K1_CENTER, MODEL_K1K2_CENTER, MODEL_K1K2, REFINE_BOTH, REFINE_CERES, REFINE_NEWTON,
                       ModelKind, ParamInfo, Params, RefineMethod, param_info)
 from ._undistort import Undistorter, undistort
 from .pnm import read_pnm, write_pnm
@@ -47,7 +47,7 @@ __all__ = [
     "OpenCVCamera", "estimate", "estimate_joint", "undistort", "undistort_points", "distort_points",
     "export_opencv", "save_opencv_export", "version", "version_info", "library_path",
     "read_pnm", "write_pnm", "REFINE_NEWTON", "REFINE_CERES", "REFINE_BOTH",
-    "MODEL_K1", "MODEL_K1_CENTER", "MODEL_K1K2_CENTER",
+    "MODEL_K1", "MODEL_K1_CENTER", "MODEL_K1K2_CENTER", "MODEL_K1K2",
 ]
 
 # The public classes and functions say they are ldcorrect's, as when they were defined here: their

@@ -44,7 +44,7 @@ class Report:
     time_total_ms: float
     #: how far to trust the estimate (doc/confidence.md); the reasons are in Result.warnings
     refined_by: str           #: "newton" or "ceres": the solver that produced the model
-    fitted_model: str         #: "k1", "k1-center" or "k1k2-center" (k1 after a fallback)
+    fitted_model: str         #: "k1", "k1-center", "k1k2-center" or "k1k2" (k1 after a fallback)
     p_std: float              #: standard deviation of p
     corner_px: float          #: what one p_std moves the farthest corner by, px
     reach: float              #: how far the lines reach, fraction of r_max
@@ -57,7 +57,7 @@ class Report:
     reliable: bool
     center_std_x: float       #: standard deviation of the centre, px (extended models)
     center_std_y: float
-    k2_std: float             #: standard deviation of k2 (k1k2-center)
+    k2_std: float             #: standard deviation of k2 (k1k2-center, k1k2)
     #: k1 r_max^2, defined for every lens; a circular fisheye (singular circle inside the frame,
     #: kappa <= -1) has no p: p and p_std are NaN
     kappa: float
@@ -71,7 +71,7 @@ class Report:
         for flag in ("lines_found", "converged", "at_range_end", "reliable"):
             values[flag] = bool(values[flag])
         values["refined_by"] = {0: "newton", 1: "ceres"}.get(values["refined_by"], "newton")
-        values["fitted_model"] = {0: "k1", 1: "k1-center", 2: "k1k2-center"}.get(values["fitted_model"], "k1")
+        values["fitted_model"] = {0: "k1", 1: "k1-center", 2: "k1k2-center", 3: "k1k2"}.get(values["fitted_model"], "k1")
         return Report(**values)
 
     @property
@@ -225,8 +225,9 @@ def estimate_joint(images: Sequence[np.ndarray], params: Optional[Params] = None
     distortion), e.g. frames of a video: the lines of every image feed one estimate
     (cv::ld::estimateDivisionModelJoint). The p grid is searched in full (``fast_search`` is
     ignored). With ``model`` "k1" and two images or more, a strong barrel lens (kappa <= -0.4) gets
-    k2 and the centre too where the lines determine them (``report.fitted_model`` says which);
-    "k1-center" and "k1k2-center" fit that model. Parameters as :func:`estimate`.
+    k2 and the centre too, any other lens k2 about the image centre, where the lines determine them
+    and predict the other photos' lines better (``report.fitted_model`` says which); "k1-center",
+    "k1k2-center" and "k1k2" fit that model. Parameters as :func:`estimate`.
 
     :raises BadSizeError: the images differ in size (the message names the first that differs).
     :raises NoLinesError: no image has a usable line.

@@ -50,14 +50,16 @@ class RefineMethod(_NamedEnum):
 
 
 class ModelKind(_NamedEnum):
-    """ld_model_kind: "k1", "k1-center" or "k1k2-center"."""
+    """ld_model_kind: "k1", "k1-center", "k1k2-center" or "k1k2" (k1 and k2 about the image centre)."""
     K1 = 0
     K1_CENTER = 1
     K1K2_CENTER = 2
+    K1K2 = 3
 
 
 REFINE_NEWTON, REFINE_CERES, REFINE_BOTH = RefineMethod.NEWTON, RefineMethod.CERES, RefineMethod.BOTH
-MODEL_K1, MODEL_K1_CENTER, MODEL_K1K2_CENTER = ModelKind.K1, ModelKind.K1_CENTER, ModelKind.K1K2_CENTER
+MODEL_K1, MODEL_K1_CENTER, MODEL_K1K2_CENTER, MODEL_K1K2 = (ModelKind.K1, ModelKind.K1_CENTER, ModelKind.K1K2_CENTER,
+                                                            ModelKind.K1K2)
 
 
 _PARAM_NAMES = tuple(name for name, _ in _capi.Params._fields_ if name != "struct_size")

@@ -25,7 +25,7 @@ def test_refine_method_by_name_or_value(ld, value, expected):
 
 
 @pytest.mark.parametrize("value,expected", [
-    ("k1", 0), ("k1-center", 1), ("k1k2-center", 2), ("k1_center", 1), (2, 2),
+    ("k1", 0), ("k1-center", 1), ("k1k2-center", 2), ("k1k2", 3), ("k1_center", 1), (2, 2),
 ])
 def test_model_kind_by_name_or_value(ld, value, expected):
     assert ld.Params(model=value).model == expected
@@ -48,7 +48,7 @@ def test_estimate_with_ceres_and_extended_models(ld, scene_p1):
 
 @pytest.mark.parametrize("name,value,error,fragment", [
     ("refine_method", "gauss", ValueError, "'newton', 'ceres', 'both'"),
-    ("model", "k2", ValueError, "'k1', 'k1-center', 'k1k2-center'"),
+    ("model", "k2", ValueError, "'k1', 'k1-center', 'k1k2-center', 'k1k2'"),
     ("refine_method", 1.0, TypeError, "or an int"),
     ("p_max", "2", TypeError, "p_max must be a number"),
     ("p_max", None, TypeError, "p_max must be a number"),

@@ -31,9 +31,9 @@ namespace {
 
 void checkKind(int modelKind)
 {
-    if (modelKind < MODEL_K1 || modelKind > MODEL_K1K2_CENTER)
-        CV_Error_(Error::StsOutOfRange, ("modelKind must be MODEL_K1, MODEL_K1_CENTER or MODEL_K1K2_CENTER, got %d",
-                                         modelKind));
+    if (modelKind < MODEL_K1 || modelKind > MODEL_K1K2)
+        CV_Error_(Error::StsOutOfRange,
+                  ("modelKind must be MODEL_K1, MODEL_K1_CENTER, MODEL_K1K2_CENTER or MODEL_K1K2, got %d", modelKind));
 }
 
 } // namespace
@@ -41,16 +41,6 @@ void checkKind(int modelKind)
 #if LD_HAVE_CERES
 
 namespace {
-
-const char* kindName(int modelKind)
-{
-    switch (modelKind)
-    {
-    case MODEL_K1: return "k1";
-    case MODEL_K1_CENTER: return "k1-center";
-    default: return "k1k2-center";
-    }
-}
 
 //! The refusal of a model that is not one-to-one on the image (issue: extended models).
 void checkNotFolding(const DivisionModel& m, double rMax, const char* what)
@@ -80,7 +70,8 @@ not made a Ceres parameter block, because
    the joint problem.
 
 Unknowns, all of order 1 (normalised by R, r_max about the starting centre c0):
-x[0] = k1 R^2; x[1], x[2] = (c - c0) / R when K >= 3; x[3] = k2 R^4 when K == 4.
+x[0] = k1 R^2; x[1], x[2] = (c - c0) / R when K >= 3; x[3] = k2 R^4 when K == 4, x[1] when K == 2
+(the centre fixed).
 The points are stored as (point - c0) / R; the residuals are scaled back to pixels. */
 template <int K>
 class LineResiduals
@@ -108,7 +99,7 @@ public:
         const T k1 = x[0];
         const T cx = K >= 3 ? x[1] : T(0.0);
         const T cy = K >= 3 ? x[2] : T(0.0);
-        const T k2 = K == 4 ? x[3] : T(k2n_);
+        const T k2 = K == 4 ? x[3] : K == 2 ? x[1] : T(k2n_);
         // Newton's E(p) is +inf for p <= -0.5 (Equation 8); returning false makes Ceres reject the
         // step the same way. With k2 = 0 and the centre fixed, p > -0.5 is k1 r_max^2 < 1.
         if (wall_ && !(k1 < 1.0))
@@ -244,6 +235,7 @@ SolveOutcome solveKind(int modelKind, const std::vector<DetectedLine>& lines, Po
     {
     case MODEL_K1: return solve<1>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
     case MODEL_K1_CENTER: return solve<3>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
+    case MODEL_K1K2: return solve<2>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
     default: return solve<4>(lines, c0, R, x0, fixedK2n, wall, robustScale, params);
     }
 }
@@ -292,18 +284,23 @@ RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine
     RefinementResult res;
     res.error0 = straightnessError(lines, initial);
     const double R2 = R * R;
-    const double x0[4] = { initial.k1 * R2, 0.0, 0.0, initial.k2 * R2 * R2 };
+    // in the layout of LineResiduals<K>: k2 second when the centre is fixed
+    double x0[4] = { initial.k1 * R2, 0.0, 0.0, initial.k2 * R2 * R2 };
+    if (modelKind == MODEL_K1K2)
+        x0[1] = initial.k2 * R2 * R2;
     // Only the fixed-centre one-parameter model has Equation 8 as a simple bound; the others are
     // checked for folding once refined.
     const bool wall = modelKind == MODEL_K1 && initial.k2 == 0.0;
     const SolveOutcome s = solveKind(modelKind, lines, c0, R, x0, initial.k2 * R2 * R2, wall, robustScale, params);
     DivisionModel m(s.x[0] / R2, c0, initial.k2);
-    if (modelKind != MODEL_K1)
+    if (modelKind == MODEL_K1_CENTER || modelKind == MODEL_K1K2_CENTER)
         m.center = Point2d(c0.x + R * s.x[1], c0.y + R * s.x[2]);
     if (modelKind == MODEL_K1K2_CENTER)
         m.k2 = s.x[3] / (R2 * R2);
+    if (modelKind == MODEL_K1K2)
+        m.k2 = s.x[1] / (R2 * R2);
     const double rMax = discRadius > 0 ? discRadius : maxRadius(imageSize, m.center);
-    const String what = format("the refined %s model", kindName(modelKind));
+    const String what = format("the refined %s model", distortionModelName(modelKind).c_str());
     if (refuseFolding)
         checkNotFolding(m, rMax, what.c_str());
     res.model = m;
@@ -344,7 +341,7 @@ RefinementResult detail::refineDivisionModelCeres(const std::vector<DetectedLine
                                                   int modelKind, const EstimationParams&, double, bool, double)
 {
     checkKind(modelKind);
-    noCeres("refineDivisionModelCeres (the Ceres refinement and the k1-center / k1k2-center models)");
+    noCeres("refineDivisionModelCeres (the Ceres refinement and the k1-center / k1k2-center / k1k2 models)");
 }
 
 #endif // LD_HAVE_CERES

@@ -256,10 +256,11 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     // A centre whose 3-sigma range covers the whole region a lens's centre may lie in (the
     // fallback's bound, a fifth of r_max about the image centre) is not determined by the lines.
     const double centreSd = std::hypot(report.centerStd.x, report.centerStd.y);
-    if (out.modelKind != MODEL_K1 && !(3 * centreSd <= kCentreRegion * out.rMax))
+    if ((out.modelKind == MODEL_K1_CENTER || out.modelKind == MODEL_K1K2_CENTER) &&
+        !(3 * centreSd <= kCentreRegion * out.rMax))
         reasons.push_back(format("the %s model's centre is not determined by these lines (standard deviation %.0f px): "
                                  "use --model k1, or add photos with --joint",
-                                 out.modelKind == MODEL_K1_CENTER ? "k1-center" : "k1k2-center", centreSd));
+                                 distortionModelName(out.modelKind).c_str(), centreSd));
     if (!(report.cornerStd <= kMaxCornerStd))
         reasons.push_back(format("the model is uncertain: one standard deviation of p (%.3g) %s%s; add photos with "
                                  "--joint",

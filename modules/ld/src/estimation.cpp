@@ -18,12 +18,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
 {
     const double tStart = detail::nowMs();
     params.validate();
-    // Refused before any work, so that a build without Ceres fails fast and says what to do.
-    if (!haveCeresRefinement() && (params.model != MODEL_K1 || params.refineMethod != REFINE_NEWTON))
-        CV_Error(Error::StsNotImplemented,
-                 "the Ceres refinement (refine = ceres or both) and the models k1-center and k1k2-center need Ceres, "
-                 "and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON and libceres-dev installed, or use "
-                 "refine = newton with model = k1");
+    detail::refuseWithoutCeres(params);
     EstimationReport localReport;
     EstimationReport& report = reportOut ? *reportOut : localReport;
     report = EstimationReport();

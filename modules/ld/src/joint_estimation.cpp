@@ -56,11 +56,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
 {
     const double tStart = detail::nowMs();
     paramsIn.validate();
-    if (!haveCeresRefinement() && (paramsIn.model != MODEL_K1 || paramsIn.refineMethod != REFINE_NEWTON))
-        CV_Error(Error::StsNotImplemented, "the Ceres refinement (refine = ceres or both) and the models k1-center and "
-                                           "k1k2-center need Ceres, and this build of ld has none: rebuild ld with "
-                                           "-DLD_WITH_CERES=ON and libceres-dev installed, or use refine = newton with "
-                                           "model = k1");
+    detail::refuseWithoutCeres(paramsIn);
     EstimationParams params = paramsIn;
     params.fastSearch = false;
 

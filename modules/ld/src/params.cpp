@@ -318,6 +318,18 @@ void EstimationParams::read(const FileNode& node)
     *this = p;
 }
 
+String distortionModelName(int kind)
+{
+    switch (kind)
+    {
+    case MODEL_K1: return "k1";
+    case MODEL_K1_CENTER: return "k1-center";
+    case MODEL_K1K2_CENTER: return "k1k2-center";
+    case MODEL_K1K2: return "k1k2";
+    default: return "unknown";
+    }
+}
+
 void write(FileStorage& fs, const String& name, const EstimationParams& params)
 {
     fs.startWriteStruct(name, FileNode::MAP);

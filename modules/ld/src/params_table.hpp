@@ -71,7 +71,7 @@
     /* ---- stage 3: refinement (Algorithm 2; the paper gives no values for these) ---- */ \
     X(REFINEMENT, ENUM, refineMethod, "refine", refine_method, 0, 0, 2, CLOSED, "newton|ceres|both", \
       "refinement: newton (Algorithm 2), ceres, or both") \
-    X(REFINEMENT, ENUM, model, "model", model, 0, 0, 2, CLOSED, "k1|k1-center|k1k2-center", \
+    X(REFINEMENT, ENUM, model, "model", model, 0, 0, 3, CLOSED, "k1|k1-center|k1k2-center|k1k2", \
       "model fitted (past k1: needs Ceres)") \
     X(REFINEMENT, BOOL, extendStrongLenses, "one-parameter", extend_strong_lenses, 1, 0, 1, CLOSED, "", \
       "k2 and centre too for strong lenses, if determined") \

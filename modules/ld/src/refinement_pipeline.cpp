@@ -475,53 +475,66 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
 {
     const DivisionModel& m = out.chosen.model;
     const double R = out.rMax;
-    const int n = out.modelKind == MODEL_K1K2_CENTER ? 4 : 3;
+    // The unknowns the model frees, in the layout (kappa, centre x / R, centre y / R, k2 R^4).
+    std::vector<int> freed{ 0, 1, 2 };
+    if (out.modelKind == MODEL_K1K2_CENTER)
+        freed.push_back(3);
+    else if (out.modelKind == MODEL_K1K2)
+        freed = { 0, 3 };
+    const int n = (int)freed.size();
+    const bool hasCentre = out.modelKind != MODEL_K1K2, hasK2 = out.modelKind != MODEL_K1_CENTER;
     size_t points = 0;
     for (const DetectedLine& l : lines)
         points += l.points.size();
-    auto S = [&](const double* dx) {
-        DivisionModel q(m.k1 + dx[0] / (R * R), Point2d(m.center.x + dx[1] * R, m.center.y + dx[2] * R),
-                        m.k2 + (n == 4 ? dx[3] / (R * R * R * R) : 0.0));
-        return straightnessError(lines, q) * (double)points;
+    auto modelAt = [&](const double* dx) {
+        return DivisionModel(m.k1 + dx[0] / (R * R), Point2d(m.center.x + dx[1] * R, m.center.y + dx[2] * R),
+                             m.k2 + dx[3] / (R * R * R * R));
     };
+    auto S = [&](const double* dx) { return straightnessError(lines, modelAt(dx)) * (double)points; };
     const double h = 1e-4;
-    Matx44d H = Matx44d::zeros();
+    Mat Hn(n, n, CV_64F, Scalar(0));
     const double zero[4] = { 0, 0, 0, 0 };
     const double s0 = S(zero);
-    for (int i = 0; i < n; ++i)
-        for (int j = i; j < n; ++j)
+    for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b)
         {
+            const int i = freed[a], j = freed[b];
             double pp[4] = { 0, 0, 0, 0 }, pm[4] = { 0, 0, 0, 0 }, mp[4] = { 0, 0, 0, 0 }, mm[4] = { 0, 0, 0, 0 };
             if (i == j)
             {
                 pp[i] = h;
                 mm[i] = -h;
-                H(i, i) = (S(pp) - 2 * s0 + S(mm)) / (h * h);
+                Hn.at<double>(a, a) = (S(pp) - 2 * s0 + S(mm)) / (h * h);
                 continue;
             }
             pp[i] = h, pp[j] = h;
             pm[i] = h, pm[j] = -h;
             mp[i] = -h, mp[j] = h;
             mm[i] = -h, mm[j] = -h;
-            H(i, j) = H(j, i) = (S(pp) - S(pm) - S(mp) + S(mm)) / (4 * h * h);
+            Hn.at<double>(a, b) = Hn.at<double>(b, a) = (S(pp) - S(pm) - S(mp) + S(mm)) / (4 * h * h);
         }
-    Mat Hn(H);
-    Hn = Hn(Rect(0, 0, n, n)).clone();
     Mat cov;
+    const double inf = std::numeric_limits<double>::infinity();
     if (invert(Hn, cov, DECOMP_SVD) == 0 || cov.at<double>(0, 0) <= 0)
     {
-        out.pStd = std::numeric_limits<double>::infinity();
-        out.centerStd = Point2d(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
-        out.k2Std = n == 4 ? std::numeric_limits<double>::infinity() : 0.0;
+        out.pStd = inf;
+        out.centerStd = hasCentre ? Point2d(inf, inf) : Point2d(0, 0);
+        out.k2Std = hasK2 ? inf : 0.0;
         return;
     }
     cov *= scale;
-    auto sd = [&](int i) { return cov.at<double>(i, i) > 0 ? std::sqrt(cov.at<double>(i, i))
-                                                           : std::numeric_limits<double>::infinity(); };
+    // the standard deviation of unknown i of the layout (0 when the model holds it fixed)
+    auto sd = [&](int i) {
+        const auto at = std::find(freed.begin(), freed.end(), i);
+        if (at == freed.end())
+            return 0.0;
+        const int a = (int)(at - freed.begin());
+        return cov.at<double>(a, a) > 0 ? std::sqrt(cov.at<double>(a, a)) : inf;
+    };
     const double kappa = m.k1 * R * R;
     out.pStd = sd(0) / ((1 + kappa) * (1 + kappa));
     out.centerStd = Point2d(sd(1) * R, sd(2) * R);
-    out.k2Std = n == 4 ? sd(3) / (R * R * R * R) : 0.0;
+    out.k2Std = sd(3) / (R * R * R * R);
 
     /* What the model's uncertainty does to the picture, with the correlations of its unknowns
     (k1 and k2, or k1 and the centre, trade for each other along the lines): the photo position
@@ -553,8 +566,7 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
         corrected[g] = m.undistortPoint(grid[g]);
     // residual at the far corner after the least-squares similarity, for a change dx
     auto residual = [&](const double* dx) {
-        DivisionModel q(m.k1 + dx[0] / (R * R), Point2d(m.center.x + dx[1] * R, m.center.y + dx[2] * R),
-                        m.k2 + (n == 4 ? dx[3] / (R * R * R * R) : 0.0));
+        const DivisionModel q = modelAt(dx);
         Mat A((int)grid.size() * 2, 4, CV_64F), b((int)grid.size() * 2, 1, CV_64F);
         for (size_t g = 0; g < grid.size(); ++g)
         {
@@ -575,14 +587,14 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
     };
     Mat J(2, n, CV_64F);
     const double e = 1e-4;
-    for (int i = 0; i < n; ++i)
+    for (int a = 0; a < n; ++a)
     {
         double plus[4] = { 0, 0, 0, 0 }, minus[4] = { 0, 0, 0, 0 };
-        plus[i] = e;
-        minus[i] = -e;
+        plus[freed[a]] = e;
+        minus[freed[a]] = -e;
         const Point2d d = (residual(plus) - residual(minus)) * (1.0 / (2 * e));
-        J.at<double>(0, i) = d.x;
-        J.at<double>(1, i) = d.y;
+        J.at<double>(0, a) = d.x;
+        J.at<double>(1, a) = d.y;
     }
     const Mat V = J * cov * J.t();
     out.cornerStd = std::sqrt(std::max(0.0, V.at<double>(0, 0) + V.at<double>(1, 1)));
@@ -614,6 +626,15 @@ void refitAt(std::vector<DetectedLine>& lines, const DivisionModel& model)
 }
 
 } // namespace
+
+void refuseWithoutCeres(const EstimationParams& params)
+{
+    if (!haveCeresRefinement() && (params.model != MODEL_K1 || params.refineMethod != REFINE_NEWTON))
+        CV_Error(Error::StsNotImplemented,
+                 "the Ceres refinement (refine = ceres or both) and the models k1-center, k1k2-center and k1k2 need "
+                 "Ceres, and this build of ld has none: rebuild ld with -DLD_WITH_CERES=ON and libceres-dev installed, "
+                 "or use refine = newton with model = k1");
+}
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
                            const EstimationParams& params, double searchRadius, bool searchFurther)
@@ -740,9 +761,16 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                    "to the fold p = -0.5)",
                    p0, refined.p, pSearched[0], pSearched[1]));
 
-    // The rule for strong barrel lenses (kStrongBarrelKappa), where the caller allows it.
-    const bool automatic = mayExtend && refined.model.k1 * rMax * rMax <= kStrongBarrelKappa;
-    const int extendedKind = automatic ? MODEL_K1K2_CENTER : params.model;
+    /* The second term, where the caller allows it: for a strong barrel lens (kStrongBarrelKappa)
+    with the centre, in one photo or several; for any other lens with the centre fixed, in a joint
+    estimate (kSecondTermPhotos). */
+    const double kappaK1 = refined.model.k1 * rMax * rMax;
+    int photosWithLines = 0;
+    for (const ImageLines& im : images)
+        photosWithLines += !im.lines.empty();
+    const bool strongBarrel = kappaK1 <= kStrongBarrelKappa;
+    const bool automatic = mayExtend && (strongBarrel || photosWithLines >= kSecondTermPhotos);
+    const int extendedKind = !automatic ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
     out.automaticModel = automatic;
     if (extendedKind != MODEL_K1)
     {
@@ -756,7 +784,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         model, about 1 px with the robust step below). So each round first finds the model most
         lines agree on (a Cauchy loss per line, see detail::refineDivisionModelCeres), drops the
         lines that disagree with it, and only then minimises E itself on the lines that are left. */
-        const char* name = extendedKind == MODEL_K1_CENTER ? "k1-center" : "k1k2-center";
+        const String name = distortionModelName(extendedKind);
         std::vector<ImageLines> ext = associatedAtP0;
         RefinementResult res;
         int iterations = 0;
@@ -819,8 +847,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             keep = trial.cornerStd <= kMaxExtendedCornerStd;
             if (keep)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
-                does: two-fold cross-validation over the lines, alternate lines in each half (a
-                photo's lines are ranked by votes, so both halves span the frame alike), each
+                does: two-fold cross-validation, each
                 held-out line's gain its sum of squared distances under one parameter minus under
                 the extended model, both fitted on the other half. The extension is kept when the
                 gains lean positive by Wilcoxon's signed-rank statistic (z > 0): a choice between two
@@ -837,10 +864,30 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 the lenses that need the term (measured: 3D_L0497, 18 of 18 held-out lines
                 straighter, t = 1.2); and not the bare count of lines that gain (a sign test): a
                 joint estimate's many short central lines gain next to nothing either way and drown
-                the long ones (8 photos of the action camera: 114 of 202). */
+                the long ones (8 photos of the action camera: 114 of 202).
+
+                The halves: in one photo, alternate lines (a photo's lines are ranked by votes, so
+                both halves span the frame alike); over several, alternate photos. The lens is what
+                the photos share: a term that straightens one scene's own curved things (a bent
+                sheet, a curved facade the significance test let through) predicts the other
+                photos' lines no better, where alternate lines would carry the same bend into both
+                halves. On the real sets and the renders, whose extensions are strong lenses', the
+                two splits give the same estimates; on re-lensed action-camera photos of mild lenses
+                (doc/accuracy.md) the photos' split is the one that follows the lens. */
                 std::vector<DetectedLine> half[2];
-                for (size_t j = 0; j < lines.size(); ++j)
-                    half[j % 2].push_back(lines[j]);
+                {
+                    int extPhotos = 0;
+                    for (const ImageLines& im : ext)
+                        extPhotos += !im.lines.empty();
+                    size_t j = 0;
+                    int photo = 0;
+                    for (const ImageLines& im : ext)
+                    {
+                        for (size_t k = 0; k < im.lines.size(); ++k, ++j)
+                            half[extPhotos >= 2 ? photo % 2 : j % 2].push_back(lines[j]);
+                        photo += !im.lines.empty();
+                    }
+                }
                 std::vector<double> gain;
                 for (int f = 0; f < 2 && keep; ++f)
                 {
@@ -864,7 +911,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 "the %s model could not be fitted to these lines (its centre went %.0f px from the image centre%s): "
                 "the model is the one-parameter model about the image centre; add photos with --joint, or use "
                 "--model k1",
-                name, shift * rMax, res.model.isOneToOne(extRMax) ? "" : " and it would fold the image"));
+                name.c_str(), shift * rMax, res.model.isOneToOne(extRMax) ? "" : " and it would fold the image"));
         }
         else
         {

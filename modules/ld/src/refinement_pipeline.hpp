@@ -27,6 +27,17 @@ its lines determine them and predict held-out lines better than one parameter (r
 stereographic lens is a division model exactly: its held-out lines prefer the extension only by
 chance, and then it costs the extended model's noise. */
 const double kStrongBarrelKappa = -0.4;
+/** A joint estimate over at least this many photos also tries the second term, about the image
+centre (MODEL_K1K2), for a lens of any other strength: a rectilinear lens's distortion is the
+polynomial of its optics (Brown's model, OpenCV's k1, k2), which no one-parameter division model
+is; their r^4 terms differ (by a factor 3 for OpenCV's k1 alone), and action-camera photos
+re-lensed to k1 = -0.1 over 100 degrees put the best division model 0.89 px from it
+(doc/accuracy.md). In one photo that term cannot be told from the scene's own curved things (the
+same re-lensed photos: one photo's median 2.33 -> 1.18 px with it, but a null lens's 0.31 -> 0.51
+and a mild pincushion's 0.74 -> 0.96); across photos the lens is what they share, and the
+cross-validation holds out whole photos (refineStage3). The centre stays fixed: a mild lens's
+lines barely determine it (one photo's corner uncertainty 1.8 to 3.1 px with it, 0.3 without). */
+const int kSecondTermPhotos = 2;
 /** The extended model replaces the one-parameter one only while one standard deviation of it moves
 no corner by more than this (px): the verdict's bound on a model's uncertainty
 (estimate_confidence.cpp), so the second term never trades the one-parameter model's bias for an
@@ -55,7 +66,7 @@ struct Stage3Outcome
     std::vector<double> lineP;
     double pStd = 0;                //!< standard deviation of p (see uncertainty in the .cpp)
     Point2d centerStd;              //!< of the centre (extended models; 0 for k1)
-    double k2Std = 0;               //!< of k2 (MODEL_K1K2_CENTER; 0 otherwise)
+    double k2Std = 0;               //!< of k2 (MODEL_K1K2_CENTER, MODEL_K1K2; 0 otherwise)
     //! Extended models: what their uncertainty moves the farthest corner by, px (-1: not computed,
     //! the one-parameter figure of estimate_confidence.cpp applies)
     double cornerStd = -1;
@@ -70,6 +81,10 @@ struct Stage3Outcome
     std::vector<String> warnings;
 };
 
+/** Refuses, before any work, what a build without Ceres cannot do (the Ceres refinement, the models
+past k1), saying what to do: so that such a build fails fast. */
+void refuseWithoutCeres(const EstimationParams& params);
+
 /** Stage 3 on the lines of every image together, starting from the grid value @p p0 about the
 image centre of @p size: see refinement_pipeline.cpp for the rules. @p pSearched is the range of p
 the Hough stage searched (the runaway rule); p is about @p searchRadius (a circular fisheye's disc,
@@ -78,7 +93,8 @@ lines are not straight lines under one distortion. With the one-parameter model 
 Ceres there, a lens with kappa <= kStrongBarrelKappa is fitted with k2 and the centre as well,
 which are kept when they are determined (corner uncertainty at most kMaxExtendedCornerStd),
 predict held-out lines better than one parameter does (cross-validation) and the fit does not run
-off; Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
+off; so is any other lens, with k2 about the image centre, over kSecondTermPhotos images or more;
+Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
 past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
 "no lines found": the caller searches up to there and calls again. */

@@ -235,6 +235,28 @@ TEST(CeresRefinement, RecoversK2AndTheCentreFromExactLines)
     EXPECT_GT(cornerError(one.model, truth, size), 1.0);
 }
 
+TEST(CeresRefinement, RecoversK2AboutTheFixedCentreFromExactLines)
+{
+    LD_SKIP_WITHOUT_CERES();
+    // A mild two-parameter barrel lens about the image centre: p = 0.3, k2 r_max^4 = -0.1.
+    const Size size(800, 600);
+    const Point2d c = imageCenter(size);
+    const double rMax = maxRadius(size, c);
+    DivisionModel truth = DivisionModel::fromPWithCenter(0.3, c, rMax);
+    truth.k2 = -0.1 / std::pow(rMax, 4);
+    ASSERT_TRUE(truth.isOneToOne(rMax));
+    const std::vector<DetectedLine> lines = exactLines(truth, size);
+    const RefinementResult r = refineDivisionModelCeres(lines, DivisionModel::fromP(0.2, size), size, MODEL_K1K2);
+    EXPECT_EQ(r.model.center, c); // the centre is not an unknown of this model
+    EXPECT_NEAR(r.model.k1 * rMax * rMax, truth.k1 * rMax * rMax, 1e-5);
+    EXPECT_NEAR(r.model.k2 * std::pow(rMax, 4), -0.1, 1e-5);
+    EXPECT_LT(cornerError(r.model, truth, size), 0.01);
+    EXPECT_LT(r.error, 1e-8);
+    // One parameter cannot follow k2 to the corners.
+    const RefinementResult one = refineDivisionCeres(lines, 0.2, c, rMax);
+    EXPECT_GT(cornerError(one.model, truth, size), 1.0);
+}
+
 TEST(CeresRefinement, RefusesAModelThatWouldFoldTheImage)
 {
     LD_SKIP_WITHOUT_CERES();

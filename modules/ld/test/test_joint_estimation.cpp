@@ -254,5 +254,68 @@ TEST(JointEstimation, UniformImagesAmongGoodOnesAreHarmless)
     EXPECT_TRUE(report.images[1].linesFound);
 }
 
+//! Largest displacement, over the four corners, between where two models put the corrected corner.
+double cornerDistance(const DivisionModel& a, const DivisionModel& b, Size size)
+{
+    double worst = 0;
+    for (Point2d corner : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
+                            Point2d(size.width - 1, size.height - 1) })
+        worst = std::max(worst, cv::norm(a.undistortPoint(corner) - b.undistortPoint(corner)));
+    return worst;
+}
+
+//! Four scenes through one lens of parameter @p p and second coefficient k2 r_max^4 = @p k2n about
+//! the image centre, with light noise.
+std::vector<Mat> fourScenes(double p, double k2n, DivisionModel& truth)
+{
+    std::vector<Mat> images;
+    int seed = 21;
+    for (int kind : { SCENE_FACADE, SCENE_CHECKERBOARD, SCENE_SEGMENTS, SCENE_FACADE })
+    {
+        SyntheticSceneParams sp(kind, Size(640, 480), p, 2.0, seed++);
+        sp.k2 = k2n / std::pow(maxRadius(sp.size, imageCenter(sp.size)), 4);
+        images.push_back(renderDistortedScene(sp, truth));
+    }
+    return images;
+}
+
+// A mild lens that one parameter cannot follow (here a two-parameter division model; a real
+// rectilinear lens's polynomial is another, doc/accuracy.md): over several photos the default
+// estimate fits k2 about the image centre and keeps it, because it predicts the held-out photos'
+// lines better; with the rule off, the paper's one parameter misses the corners by pixels.
+TEST(JointEstimation, AMildLensGetsItsSecondTermAcrossPhotos)
+{
+    if (!haveCeresRefinement())
+        GTEST_SKIP() << "this build of ld has no Ceres: the second term needs it";
+    DivisionModel truth;
+    const std::vector<Mat> images = fourScenes(0.4, -0.15, truth);
+    const double rMax = maxRadius(images[0].size(), truth.center);
+    ASSERT_TRUE(truth.isOneToOne(rMax));
+    ASSERT_GT(truth.k1 * rMax * rMax, cv::ld::detail::kStrongBarrelKappa); // not the strong-lens rule
+    JointEstimationReport report;
+    const DivisionModel m = estimateDivisionModelJoint(images, EstimationParams(), &report);
+    EXPECT_EQ(report.joint.fittedModel, MODEL_K1K2);
+    EXPECT_EQ(m.center, truth.center);
+    EXPECT_LT(cornerDistance(m, truth, images[0].size()), 1.0);
+    EstimationParams one;
+    one.extendStrongLenses = false;
+    JointEstimationReport r1;
+    const DivisionModel m1 = estimateDivisionModelJoint(images, one, &r1);
+    EXPECT_EQ(r1.joint.fittedModel, MODEL_K1);
+    EXPECT_GT(cornerDistance(m1, truth, images[0].size()), 3.0);
+}
+
+// A lens that is the paper's model exactly gains nothing from the term: whichever model the
+// cross-validation keeps, the corners stay where the truth puts them.
+TEST(JointEstimation, AOneParameterLensLosesNothingToTheRule)
+{
+    DivisionModel truth;
+    const std::vector<Mat> images = fourScenes(0.4, 0.0, truth);
+    JointEstimationReport report;
+    const DivisionModel m = estimateDivisionModelJoint(images, EstimationParams(), &report);
+    EXPECT_LT(cornerDistance(m, truth, images[0].size()), 1.0) << "fitted " << report.joint.fittedModel;
+    EXPECT_NEAR(report.joint.p, 0.4, 0.01);
+}
+
 } // namespace
 } // namespace opencv_test

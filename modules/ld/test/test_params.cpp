@@ -131,7 +131,7 @@ TEST(Params, ValidateNamesTheBadParameter)
         { "pStep", 1e-9, Error::StsOutOfRange, "pStep", "makes more than 10000 values of p" },
         { "minLength", 1, Error::StsOutOfRange, "minLength", "min-length must be >= 2, got 1" },
         { "refineMethod", 7, Error::StsOutOfRange, "refineMethod", "parameter refine must be 0 (newton)" },
-        { "model", -1, Error::StsOutOfRange, "model", "or 2 (k1k2-center), got -1" },
+        { "model", -1, Error::StsOutOfRange, "model", "2 (k1k2-center) or 3 (k1k2), got -1" },
         { "refineTolerance", 2.0, Error::StsOutOfRange, "refineTolerance", "refine-tolerance must be in [0, 1]" },
         { "crossCheckTolerance", INFINITY, Error::StsBadArg, "crossCheckTolerance", "cross-check-tolerance" },
     };

@@ -14,7 +14,7 @@ namespace ld {
 //! @{
 
 /** @brief True when this build of ld has the Ceres refinement (REFINE_CERES, REFINE_BOTH) and
-the extended models (MODEL_K1_CENTER, MODEL_K1K2_CENTER).
+the extended models (MODEL_K1_CENTER, MODEL_K1K2_CENTER, MODEL_K1K2).
 
 Without it (a build configured with -DLD_WITH_CERES=OFF, or without libceres-dev), the functions
 of this header, and estimateDivisionModel() asked for any of those options, throw
@@ -43,14 +43,15 @@ CV_EXPORTS RefinementResult refineDivisionCeres(const std::vector<DetectedLine>&
                                                 const EstimationParams& params = EstimationParams());
 
 /** @brief Stage 3 with Ceres for any DistortionModelKind: k1 (fixed centre), k1 and the centre,
-or k1, k2 and the centre, on fixed lines and points.
+k1, k2 and the centre, or k1 and k2 (fixed centre), on fixed lines and points.
 
 The cost is E of Equation 11 as in refineDivisionCeres(). The solve is in normalised units, so
 that all unknowns are of order 1 whatever the image size: k1 R^2, k2 R^4 and the centre offset
 (c - c0) / R, with c0 = initial.center and R = maxRadius(imageSize, c0).
 
 With MODEL_K1 the centre stays at initial.center and initial.k2 is kept (normally 0); with
-MODEL_K1_CENTER, k2 is kept at initial.k2 and the centre moves; with MODEL_K1K2_CENTER all move.
+MODEL_K1_CENTER, k2 is kept at initial.k2 and the centre moves; with MODEL_K1K2_CENTER all move;
+with MODEL_K1K2, k1 and k2 move about the fixed centre initial.center.
 
 The refined model must be one-to-one on the image: its radial map increasing on [0, r_max], r_max
 measured from the refined centre (DivisionModel::isOneToOne(maxRadius(imageSize, centre))).

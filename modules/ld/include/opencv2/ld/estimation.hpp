@@ -87,7 +87,7 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
     CV_PROP_RW double pStd;        //!< standard deviation of p (doc/confidence.md); NaN where p is
     CV_PROP_RW double cornerStd;   //!< what one pStd moves the farthest corner's source pixel by, px
     CV_PROP_RW Point2d centerStd;  //!< standard deviation of the centre (extended models; 0 for k1)
-    CV_PROP_RW double k2Std;       //!< standard deviation of k2 (MODEL_K1K2_CENTER; 0 otherwise)
+    CV_PROP_RW double k2Std;       //!< standard deviation of k2 (MODEL_K1K2_CENTER, MODEL_K1K2; 0 otherwise)
     CV_PROP_RW EstimationEvidence evidence;
     /** false when a reason to doubt the model was found; each reason is a sentence in warnings. */
     CV_PROP_RW bool reliable;
@@ -100,7 +100,8 @@ whole method of the paper (stages 1-3 of Table 1).
 @param params estimation parameters (validated first: a bad one throws, naming it).
 @param report optional; filled with p0, p, E(p0), E(p), the lines, the score curve, timings.
 @return the model: centred on the image centre ((w-1)/2, (h-1)/2) for MODEL_K1 (the paper), with
-the refined centre (and k2) for MODEL_K1_CENTER / MODEL_K1K2_CENTER.
+the refined centre (and k2) for MODEL_K1_CENTER / MODEL_K1K2_CENTER, with k2 about the image
+centre for MODEL_K1K2.
 
 @throws cv::Exception with code cv::Error::StsObjectNotFound and a message starting with
 "no lines found" when the image holds no usable straight line (uniform image, noise, ...): the

@@ -49,11 +49,15 @@ estimateDivisionModel, with the images pooled where the paper's method pools lin
    barrel lens (kappa = k1 r_max^2 <= -0.4, about 60 degrees from the axis to the corner, beyond
    which one parameter cannot follow a fisheye's projection), the second term k2 and the centre
    are fitted too (MODEL_K1K2_CENTER) and kept when the lines determine them (one standard
-   deviation of the model moves no corner by more than 1 px) and the fit does not run off: the
-   joint report's fittedModel says which model was returned. The paper's method fits one
-   parameter; its authors name the two-parameter model as the extension. params.model =
-   MODEL_K1_CENTER or MODEL_K1K2_CENTER fits that model (needs Ceres), as estimateDivisionModel
-   does.
+   deviation of the model moves no corner by more than 1 px), they predict the lines of photos
+   they were not fitted to better than one parameter does (cross-validation over the photos) and
+   the fit does not run off; any other lens is tried with k2 about the image centre
+   (MODEL_K1K2) on the same terms, since a rectilinear lens's polynomial distortion is no
+   one-parameter division model and across photos its second term can be told from each scene's
+   own curved things. The joint report's fittedModel says which model was returned. The paper's
+   method fits one parameter; its authors name the two-parameter model as the extension.
+   params.model = MODEL_K1_CENTER, MODEL_K1K2_CENTER or MODEL_K1K2 fits that model (needs Ceres),
+   as estimateDivisionModel does.
 
 A point belongs to lines of its own image only; images count in proportion to their lines and
 points, as a larger single image would.
