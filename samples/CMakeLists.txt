@@ -54,7 +54,7 @@ target_link_libraries(ld_realgt_eval PUBLIC ld opencv_calib3d)
 add_executable(ld_eval_real ld_eval_real.cpp)
 target_link_libraries(ld_eval_real PRIVATE ld_realgt_eval opencv_imgcodecs)
 # A calibrated set seen through another lens (relens.hpp): lenses the project has no photos of.
-add_executable(ld_make_relensed_set ld_make_relensed_set.cpp)
+add_executable(ld_make_relensed_set ld_make_relensed_set.cpp cli_options.cpp cli_options.hpp)
 target_link_libraries(ld_make_relensed_set PRIVATE ld_realgt_eval opencv_imgcodecs)
 
 # --version of every program: the project's version.

@@ -1,16 +1,20 @@
 // ld_make_relensed_set: a calibrated set seen through another lens (relens.hpp), written as a new
 // set in the shared/data/realgt format for ld_eval_real.
+#include "cli_options.hpp"
 #include "relens.hpp"
 
 #include <opencv2/imgcodecs.hpp>
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
 namespace {
+
+#ifndef LD_VERSION
+#define LD_VERSION "0.1.0"
+#endif
 
 const char* kUsage =
     "usage: ld_make_relensed_set SRC_DIR OUT_DIR [--k1 K] [--k2 K] [--fov DEG] [--limit N]\n"
@@ -18,24 +22,17 @@ const char* kUsage =
     "Remaps every used photo of the realgt set SRC_DIR, through its calibrated truth, into a pinhole\n"
     "camera whose radial distortion is x_d = x_u (1 + k1 r^2 + k2 r^4) (OpenCV's k1, k2, normalised\n"
     "coordinates; k1 < 0 is barrel, k1 > 0 pincushion, both 0 a lens without distortion), at the\n"
-    "same image size, and writes the photos (PNG) and the new truth (gt.json) to OUT_DIR, which must\n"
-    "not hold a gt.json already. The content is straight to the source calibration's accuracy.\n"
+    "same image size, and writes the photos (PNG) and the new truth (gt.json) to OUT_DIR, where\n"
+    "none of those files may exist yet. The content is straight to the source calibration's\n"
+    "accuracy.\n"
     "\n"
     "  --k1 K, --k2 K  the new lens's coefficients (default 0)\n"
-    "  --fov DEG       its field of view across the diagonal (default: the widest the source covers)\n"
+    "  --fov DEG       its field of view across the diagonal, in (0, 179) (default: the widest the\n"
+    "                  source covers)\n"
     "  --limit N       the first N used photos only\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read or written, 2 bad command line or a lens the\n"
     "source cannot show.\n";
-
-double number(const std::string& option, const std::string& v)
-{
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || *end || !std::isfinite(x))
-        throw std::invalid_argument(option + " needs a number, got '" + v + "'");
-    return x;
-}
 
 } // namespace
 
@@ -45,55 +42,38 @@ int main(int argc, char** argv)
     std::string srcDir, outDir;
     TargetLens lens;
     int limit = 0;
-    try
+    cli::Arguments args(argc, argv, "ld_make_relensed_set", "ld_make_relensed_set " LD_VERSION,
+                        [] { std::fputs(kUsage, stdout); });
+    while (args.next())
     {
-        for (int i = 1; i < argc; ++i)
+        if (args.positional())
         {
-            const std::string a = argv[i];
-            auto value = [&]() -> std::string {
-                if (i + 1 >= argc)
-                    throw std::invalid_argument(a + " needs a value");
-                return argv[++i];
-            };
-            if (a == "-h" || a == "--help")
-            {
-                std::fputs(kUsage, stdout);
-                return 0;
-            }
-            else if (a == "--k1")
-                lens.k1 = number(a, value());
-            else if (a == "--k2")
-                lens.k2 = number(a, value());
-            else if (a == "--fov")
-            {
-                lens.diagonalFovDeg = number(a, value());
-                if (!(lens.diagonalFovDeg > 0 && lens.diagonalFovDeg < 179))
-                    throw std::invalid_argument("--fov must be in (0, 179) degrees");
-            }
-            else if (a == "--limit")
-            {
-                const double n = number(a, value());
-                if (n < 1 || n != std::floor(n))
-                    throw std::invalid_argument("--limit must be a positive integer");
-                limit = (int)n;
-            }
-            else if (!a.empty() && a[0] == '-')
-                throw std::invalid_argument("unknown option " + a);
-            else if (srcDir.empty())
-                srcDir = a;
+            if (srcDir.empty())
+                srcDir = args.arg();
             else if (outDir.empty())
-                outDir = a;
+                outDir = args.arg();
             else
-                throw std::invalid_argument("one source and one output folder, got a third: " + a);
+                cli::usageError("one source and one output folder, got a third: '" + args.arg() + "'");
+            continue;
         }
-        if (outDir.empty())
-            throw std::invalid_argument("a source and an output folder are needed");
+        const std::string& name = args.name();
+        if (name == "k1")
+            lens.k1 = args.number(cli::Number::Finite);
+        else if (name == "k2")
+            lens.k2 = args.number(cli::Number::Finite);
+        else if (name == "fov")
+        {
+            lens.diagonalFovDeg = args.number(cli::Number::Finite);
+            if (!(lens.diagonalFovDeg > 0 && lens.diagonalFovDeg < 179))
+                cli::usageError("--fov must be in (0, 179) degrees");
+        }
+        else if (name == "limit")
+            limit = args.integerBetween(1, 1000000);
+        else
+            args.unknown();
     }
-    catch (const std::exception& e)
-    {
-        std::fprintf(stderr, "ld_make_relensed_set: %s\n%s", e.what(), kUsage);
-        return 2;
-    }
+    if (outDir.empty())
+        cli::usageError("a source and an output folder are needed");
 
     TruthSet source;
     try
@@ -124,11 +104,25 @@ int main(int argc, char** argv)
                      outDir.c_str());
         return 1;
     }
-    std::vector<Photo> written;
+    // The photos to write; nothing in OUT_DIR is replaced: a name taken refuses the run before
+    // anything is written.
+    std::vector<Photo> chosen;
     for (const Photo& p : r.truth.photos)
+        if (p.used && (!limit || (int)chosen.size() < limit))
+            chosen.push_back(p);
+    for (const Photo& p : chosen)
     {
-        if (!p.used || (limit && (int)written.size() >= limit))
-            continue;
+        const fs::path out = fs::path(outDir) / (fs::path(p.file).stem().string() + ".png");
+        if (fs::exists(out))
+        {
+            std::fprintf(stderr, "ld_make_relensed_set: %s exists already: choose an empty folder\n",
+                         out.string().c_str());
+            return 1;
+        }
+    }
+    std::vector<Photo> written;
+    for (const Photo& p : chosen)
+    {
         const std::string in = srcDir + "/" + p.file;
         const cv::Mat photo = cv::imread(in, cv::IMREAD_UNCHANGED);
         if (photo.empty())

@@ -162,6 +162,16 @@ foreach(case "canny-sigma:-1:canny" "max-lines:2.5:integer" "p-step:abc:expects 
 endforeach()
 ld_cli_test(bad_unknown_option ARGS --rc 2 --stderr "unknown option '--frobnicate'" -- ${CORRECT} ${IN}/cam_0.png --frobnicate)
 ld_cli_test(bad_no_input ARGS --rc 2 --stderr "no input image" -- ${CORRECT})
+# ld_make_relensed_set's errors (its sets themselves are tested by ld_test_realgt, with the data)
+if(TARGET ld_make_relensed_set)
+  set(RELENS $<TARGET_FILE:ld_make_relensed_set>)
+  ld_cli_test(relens_bad_option ARGS --rc 2 --stderr "unknown option '--frob'" -- ${RELENS} a b --frob)
+  ld_cli_test(relens_bad_fov ARGS --rc 2 --stderr "--fov must be in \\(0, 179\\) degrees"
+    -- ${RELENS} a b --fov 200)
+  ld_cli_test(relens_one_folder ARGS --rc 2 --stderr "a source and an output folder are needed" -- ${RELENS} a)
+  ld_cli_test(relens_not_a_set ARGS --rc 1 --stderr "${W}/no_set/gt.json: cannot be read \\(is ${W}/no_set a realgt set\\?\\)"
+    --absent ${W}/relens_out -- ${RELENS} ${W}/no_set ${W}/relens_out)
+endif()
 # a boolean parameter's switch (it turns it off) is an option like the others
 ld_cli_test(one_parameter ARGS --json -
   --expect "d['fitted_model'] == 'k1' and near(d['model']['p'], 0.73, 0.01)"

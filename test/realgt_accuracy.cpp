@@ -90,6 +90,13 @@ const SetRun& runSet(const std::string& folder, int limit = 0)
     return it->second;
 }
 
+//! The joint estimate (default parameters) over a run's photos: its whole-image error, px.
+double jointError(const SetRun& s, ld::JointEstimationReport& report)
+{
+    const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &report);
+    return wholeImageError(s.truth, m).rmsPx;
+}
+
 #define LD_REALGT_SET(var, name)                                                                    \
     const std::string var = setFolder(name);                                                        \
     if (var.empty())                                                                                \
@@ -243,8 +250,7 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
             GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
         const SetRun& s = runSet(dir, 8);
         ld::JointEstimationReport jr;
-        const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
-        const double e = wholeImageError(s.truth, m).rmsPx;
+        const double e = jointError(s, jr);
         std::printf("%s joint over %zu photos: %.2f px, floor %.2f (%.2fx)\n", name, s.images.size(), e, s.floor,
                     e / s.floor);
         // The target. Both lenses are strong barrel (kappa -0.6 and -0.8): stage 3 fits
@@ -362,8 +368,7 @@ TEST(RealLenses, CircularFisheyeAgainstItsProjection)
     }
     // Joint over the 8 photos: within 1.25 floors, the target for joint estimation.
     ld::JointEstimationReport jr;
-    const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
-    const double e = wholeImageError(s.truth, m).rmsPx;
+    const double e = jointError(s, jr);
     std::printf("fisheye room joint: %.2f px (%.2fx floor)\n", e, e / s.floor);
     EXPECT_LE(e, 1.25 * s.floor);
     EXPECT_GT(jr.joint.imageCircleRadius, 0.0);
@@ -398,8 +403,7 @@ TEST(RealLenses, JointFullFrameFisheyeFitsTheSecondTerm)
     const SetRun& s = runSet(fullFrameFisheyeSet());
     EXPECT_EQ(s.failures, 0);
     ld::JointEstimationReport jr;
-    const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
-    const double e = wholeImageError(s.truth, m).rmsPx;
+    const double e = jointError(s, jr);
     std::printf("full-frame fisheye joint: %.2f px (%.2fx floor %.2f)\n", e, e / s.floor, s.floor);
     EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER);
     EXPECT_LE(e, s.floor);
@@ -529,8 +533,7 @@ TEST(RealLenses, ReLensedMildLensesJointReachTheFloor)
             GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
         const SetRun& s = runSet(dir, 8);
         ld::JointEstimationReport jr;
-        const ld::DivisionModel m = ld::estimateDivisionModelJoint(s.images, ld::EstimationParams(), &jr);
-        const double e = wholeImageError(s.truth, m).rmsPx;
+        const double e = jointError(s, jr);
         std::printf("k1 = %g: joint over %zu photos %.2f px, floor %.2f (%.2fx), model %s\n", k1, s.images.size(), e,
                     s.floor, e / s.floor, ld::distortionModelName(jr.joint.fittedModel).c_str());
         if (!ld::haveCeresRefinement())
