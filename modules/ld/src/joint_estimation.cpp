@@ -267,9 +267,10 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         t = detail::nowMs();
         /* Several photos' lines cover the frame, so the second term and the centre of a strong barrel
         lens are determined where one photo's are less often: stage 3 fits them when the
-        one-parameter model cannot follow the lens (kStrongBarrelKappa) and keeps them when they
-        are determined, as for one photo (measured, doc/accuracy.md). One image is the estimate of
-        that image. */
+        one-parameter model cannot follow the lens (kStrongBarrelKappa), and k2 about the image
+        centre for any other lens (kSecondTermPhotos), and keeps them when they are determined and
+        predict the other photos' lines better (measured, doc/accuracy.md). One image is the
+        estimate of that image. */
         // A fisheye seen through a disc is fitted with k2 and the centre, as one image's estimate
         // fits it (estimation.cpp says why).
         stage3Params = params;

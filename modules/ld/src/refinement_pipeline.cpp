@@ -847,9 +847,9 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             keep = trial.cornerStd <= kMaxExtendedCornerStd;
             if (keep)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
-                does: two-fold cross-validation, each
-                held-out line's gain its sum of squared distances under one parameter minus under
-                the extended model, both fitted on the other half. The extension is kept when the
+                does: two-fold cross-validation (the halves: below), each held-out line's gain its
+                sum of squared distances under one parameter minus under the extended model, both
+                fitted on the other half. The extension is kept when the
                 gains lean positive by Wilcoxon's signed-rank statistic (z > 0): a choice between two
                 models by their predictive error, not a test that protects the paper's model, since
                 the two mistakes do not cost alike. A needless extension (a lens the division model
