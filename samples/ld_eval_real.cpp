@@ -27,6 +27,7 @@ using namespace ld_realgt;
 
 const char* kUsage =
     "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
+    "                    [--one-parameter]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -41,6 +42,7 @@ const char* kUsage =
     "  --limit N   the first N used photos of each set (default: all)\n"
     "  --joint     also one joint estimate (estimateDivisionModelJoint) over those photos\n"
     "  --model M   the model to fit (default k1, the paper's)\n"
+    "  --one-parameter  with --model k1, no second term for any lens (ld_correct's --one-parameter)\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 
@@ -50,6 +52,7 @@ struct Options
     int limit = 0;
     bool joint = false;
     int model = ld::MODEL_K1;
+    bool oneParameter = false;
 };
 
 bool parse(int argc, char** argv, Options& o)
@@ -83,6 +86,8 @@ bool parse(int argc, char** argv, Options& o)
         }
         else if (a == "--joint")
             o.joint = true;
+        else if (a == "--one-parameter")
+            o.oneParameter = true;
         else if (a == "--model")
         {
             const std::string v = value();
@@ -135,6 +140,7 @@ int evaluateSet(const std::string& dir, const Options& o)
                 "peak", "reliable");
     ld::EstimationParams params;
     params.model = o.model;
+    params.extendStrongLenses = !o.oneParameter;
     std::vector<double> errors;
     std::vector<bool> flagged;
     std::vector<Mat> images;
