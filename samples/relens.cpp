@@ -206,28 +206,18 @@ Relensing relens(const TruthSet& source, const TargetLens& lens)
         }
 
     /* Coverage: the source truth is trustworthy within its coverage disc only, so the new one is
-    the largest disc about the new centre whose every point maps into it (rings of 720 points,
-    radii in steps of a pixel). */
+    the largest disc about the new centre that holds no pixel whose source lies outside it (read
+    from the maps' source positions: the figures only ever take points of the frame). */
     const Point2d spp = principalPoint(source);
     double farthest = 0;
     for (Point2d q : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
                        Point2d(size.width - 1, size.height - 1) })
         farthest = std::max(farthest, norm(q - spp));
     const double sourceCoverage = source.coverageFraction * farthest;
-    double covered = 0;
-    for (double rho = 1; rho <= rMax; rho += 1)
-    {
-        std::vector<Point2d> ring;
-        for (int k = 0; k < 720; ++k)
-            ring.emplace_back(c.x + rho * std::cos(k * CV_PI / 360), c.y + rho * std::sin(k * CV_PI / 360));
-        const std::vector<Point2d> back = source.project(targetRays(ring, c, f, radial, limit));
-        bool inside = true;
-        for (const Point2d& q : back)
-            inside = inside && std::isfinite(q.x) && norm(q - spp) <= sourceCoverage;
-        if (!inside)
-            break;
-        covered = rho;
-    }
+    double covered = rMax;
+    for (size_t i = 0; i < px.size(); ++i)
+        if (!(std::isfinite(src[i].x) && norm(src[i] - spp) <= sourceCoverage))
+            covered = std::min(covered, norm(px[i] - c));
     t.coverageFraction = covered / rMax; // the new principal point is the centre: farthest corner rMax
 
     // The photos and their corners, through the source truth's undistortion and the new lens.
