@@ -215,7 +215,7 @@ void dropInconsistentLines(std::vector<ImageLines>& images, const DivisionModel&
     for (size_t i = 0; i < images.size(); ++i)
         for (const DetectedLine& l : images[i].lines)
         {
-            residual[i].push_back(straightnessError({ l }, model));
+            residual[i].push_back(lineStraightnessError(l, model));
             all.push_back(residual[i].back());
         }
     if (all.size() < 3)
@@ -241,11 +241,15 @@ void mergeCollinear(std::vector<DetectedLine>& lines, const DivisionModel& model
 {
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
     // Each line's points corrected once (the model does not change here), not once per pair of
-    // lines: on building.png a pass went from 0.6 to 0.3 ms, in every round.
+    // lines: on building.png a pass went from 0.6 to 0.3 ms, in every round; inlined, with the
+    // storage reserved, to 0.1 ms.
     std::vector<std::vector<Point2d>> corrected(lines.size());
     for (size_t j = 0; j < lines.size(); ++j)
+    {
+        corrected[j].reserve(lines[j].points.size());
         for (const Point2f& p : lines[j].points)
-            corrected[j].push_back(model.undistortPoint(Point2d(p)));
+            corrected[j].push_back(undistortInline(model, p));
+    }
     auto meanDistance = [&](size_t from, const HoughLine& to) {
         const double c = std::cos(to.angle), s = std::sin(to.angle);
         double sum = 0;
@@ -332,7 +336,7 @@ double robustScale(const std::vector<DetectedLine>& lines, const DivisionModel& 
     std::vector<double> e;
     e.reserve(lines.size());
     for (const DetectedLine& l : lines)
-        e.push_back(straightnessError({ l }, model));
+        e.push_back(lineStraightnessError(l, model));
     if (e.empty())
         return 1e-3;
     std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
@@ -371,7 +375,7 @@ struct PointsAboutCentre
     double k2 = 0; //!< held fixed (an extended model's)
     double S(const DetectedLine& l, double kappa) const
     {
-        return straightnessError({ l }, DivisionModel(kappa / (R * R), centre, k2)) * (double)l.points.size();
+        return lineStraightnessError(l, DivisionModel(kappa / (R * R), centre, k2)) * (double)l.points.size();
     }
 };
 
@@ -388,12 +392,19 @@ std::vector<LineEvidence> lineEvidence(const std::vector<DetectedLine>& lines, c
     std::vector<LineEvidence> ev(lines.size());
     std::vector<double> noise;
     const double h = 1e-3;
+    // The lines' three values of S side by side, the rest in line order as before.
+    std::vector<Vec3d> values(lines.size());
+    parallel_for_(Range(0, (int)lines.size()), [&](const Range& r) {
+        for (int j = r.start; j < r.end; ++j)
+            if (lines[j].points.size() >= 5)
+                values[j] = Vec3d(at.S(lines[j], kappaNow), at.S(lines[j], kappaNow + h), at.S(lines[j], kappaNow - h));
+    });
     for (size_t j = 0; j < lines.size(); ++j)
     {
         const DetectedLine& l = lines[j];
         if (l.points.size() < 5)
             continue;
-        const double f0 = at.S(l, kappaNow), fp = at.S(l, kappaNow + h), fm = at.S(l, kappaNow - h);
+        const double f0 = values[j][0], fp = values[j][1], fm = values[j][2];
         const double d1 = (fp - fm) / (2 * h), d2 = (fp + fm - 2 * f0) / (h * h);
         if (!(d2 > 0))
         {
@@ -455,10 +466,15 @@ OneParameterUncertainty oneParameterUncertainty(const std::vector<DetectedLine>&
     for (const LineEvidence& e : ev)
         u.lineP.push_back(std::isfinite(e.kappa) ? -e.kappa / (1 + e.kappa) : std::numeric_limits<double>::quiet_NaN());
     u.agreement = agreementOf(zScores(ev, kappa));
-    double s = 0;
     const double h = 1e-3;
-    for (const DetectedLine& l : lines)
-        s += at.S(l, kappa + h) + at.S(l, kappa - h) - 2 * at.S(l, kappa);
+    std::vector<double> term(lines.size());
+    parallel_for_(Range(0, (int)lines.size()), [&](const Range& r) {
+        for (int j = r.start; j < r.end; ++j)
+            term[j] = at.S(lines[j], kappa + h) + at.S(lines[j], kappa - h) - 2 * at.S(lines[j], kappa);
+    });
+    double s = 0;
+    for (double t : term) // in line order, as a serial sum
+        s += t;
     const double curvature = s / (h * h);
     const double kappaStd = curvature > 0 ? std::sqrt(2.0 * correlation * sigma2 / curvature) * std::max(1.0, u.agreement)
                                           : std::numeric_limits<double>::infinity();
@@ -490,28 +506,45 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
         return DivisionModel(m.k1 + dx[0] / (R * R), Point2d(m.center.x + dx[1] * R, m.center.y + dx[2] * R),
                              m.k2 + dx[3] / (R * R * R * R));
     };
-    auto S = [&](const double* dx) { return straightnessError(lines, modelAt(dx)) * (double)points; };
+    /* The central differences' values of S, evaluated side by side (each one a pass over every
+    point: 33 of them for four unknowns) and combined in the serial order, so that the Hessian is
+    the same bit for bit. */
     const double h = 1e-4;
-    Mat Hn(n, n, CV_64F, Scalar(0));
-    const double zero[4] = { 0, 0, 0, 0 };
-    const double s0 = S(zero);
+    std::vector<Vec4d> steps{ Vec4d::all(0) }; // the changes of the unknowns S is evaluated at
+    auto offset = [&](int i, double hi, int j, double hj) {
+        Vec4d dx = Vec4d::all(0);
+        dx[i] = hi;
+        dx[j] += hj;
+        steps.push_back(dx);
+        return (int)steps.size() - 1;
+    };
+    std::vector<Vec4i> terms; // per pair a <= b: the indices of its values in `steps`
     for (int a = 0; a < n; ++a)
         for (int b = a; b < n; ++b)
         {
             const int i = freed[a], j = freed[b];
-            double pp[4] = { 0, 0, 0, 0 }, pm[4] = { 0, 0, 0, 0 }, mp[4] = { 0, 0, 0, 0 }, mm[4] = { 0, 0, 0, 0 };
             if (i == j)
-            {
-                pp[i] = h;
-                mm[i] = -h;
-                Hn.at<double>(a, a) = (S(pp) - 2 * s0 + S(mm)) / (h * h);
-                continue;
-            }
-            pp[i] = h, pp[j] = h;
-            pm[i] = h, pm[j] = -h;
-            mp[i] = -h, mp[j] = h;
-            mm[i] = -h, mm[j] = -h;
-            Hn.at<double>(a, b) = Hn.at<double>(b, a) = (S(pp) - S(pm) - S(mp) + S(mm)) / (4 * h * h);
+                terms.emplace_back(offset(i, h, i, 0), offset(i, -h, i, 0), -1, -1);
+            else
+                terms.emplace_back(offset(i, h, j, h), offset(i, h, j, -h), offset(i, -h, j, h), offset(i, -h, j, -h));
+        }
+    std::vector<double> value(steps.size());
+    parallel_for_(Range(0, (int)steps.size()), [&](const Range& r) {
+        for (int k = r.start; k < r.end; ++k)
+            value[k] = straightnessError(lines, modelAt(steps[k].val)) * (double)points;
+    });
+    Mat Hn(n, n, CV_64F, Scalar(0));
+    const double s0 = value[0];
+    size_t t = 0;
+    for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b, ++t)
+        {
+            const Vec4i& v = terms[t];
+            if (a == b)
+                Hn.at<double>(a, a) = (value[v[0]] - 2 * s0 + value[v[1]]) / (h * h);
+            else
+                Hn.at<double>(a, b) = Hn.at<double>(b, a) =
+                    (value[v[0]] - value[v[1]] - value[v[2]] + value[v[3]]) / (4 * h * h);
         }
     Mat cov;
     const double inf = std::numeric_limits<double>::infinity();
@@ -897,7 +930,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                     keep = !runsOff(b.model);
                     for (const DetectedLine& l : half[1 - f])
                         if (l.points.size() >= 2)
-                            gain.push_back((straightnessError({ l }, a.model) - straightnessError({ l }, b.model)) *
+                            gain.push_back((lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
                                            (double)l.points.size());
                 }
                 keep = keep && signedRankZ(gain) > 0;

@@ -8,16 +8,6 @@ namespace detail {
 
 namespace {
 
-//! DivisionModel::undistortPoint of a float point, inlined: the same operations in the same order,
-//! hence the same values, without a call per point.
-inline Point2d undistortInline(const DivisionModel& m, const Point2f& p)
-{
-    const double dx = p.x - m.center.x, dy = p.y - m.center.y;
-    const double r2 = dx * dx + dy * dy;
-    const double g = 1.0 / (1.0 + m.k1 * r2 + m.k2 * r2 * r2);
-    return Point2d(m.center.x + dx * g, m.center.y + dy * g);
-}
-
 //! The smaller eigenvalue of the centred scatter matrix, written to avoid cancellation:
 //! (sxx syy - sxy^2) / larger eigenvalue.
 inline double smallerEigenvalue(double sxx, double sxy, double syy)
@@ -146,6 +136,14 @@ HoughLine fitCorrectedLine(const std::vector<Point2f>& points, const DivisionMod
     l.angle = a;
     l.distance = -(std::cos(a) * s.mx + std::sin(a) * s.my);
     return l;
+}
+
+double lineStraightnessError(const DetectedLine& line, const DivisionModel& model)
+{
+    if (line.points.size() < 2)
+        return 0.0;
+    std::vector<Point2d> scratch;
+    return lineResidual(line.points, model, scratch) / (double)line.points.size();
 }
 
 } // namespace detail
