@@ -542,3 +542,19 @@ TEST(RealLenses, ReLensedMildLensesJointReachTheFloor)
         EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2) << "k1 = " << k1;
     }
 }
+
+TEST(RealLenses, ReLensedMildBarrelMeetsTheTargetsPhotoByPhoto)
+{
+    /* One photo at a time, the issue's targets for a set with visible distortion: median within
+    max(2 floors, floor + 0.5 px), worst within 3 floors + 1 px. The barrel k1 = -0.1 lens (floor
+    0.98 px) is the car camera's case: each photo's lines want the p of the radii they lie at, 0.11
+    to 0.23 around the whole lens's 0.16, and with one parameter the median was 2.47 px (worst
+    4.18). With k2 about the image centre where a photo's held-out lines want it significantly
+    (kSinglePhotoSecondTermZ): 1.22 px (worst 3.12). */
+    const std::string dir = relensedSet(-0.1, 0);
+    if (dir.empty())
+        GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
+    if (!ld::haveCeresRefinement())
+        GTEST_SKIP() << "this build of ld has no Ceres: the second term needs it";
+    expectDistortedSet(runSet(dir), true, false);
+}

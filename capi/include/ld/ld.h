@@ -199,10 +199,10 @@ typedef struct ld_params {
      * default). */
     int extend_strong_lenses;     /**< stage 3, with model LD_MODEL_K1: 1: a strong barrel lens
                                        (kappa <= -0.4) is also fitted with k2 and the centre, and
-                                       a joint estimate of any other lens with k2 about the image
-                                       centre, kept where the lines determine it and it predicts
-                                       held-out lines (photos) better (1; needs Ceres); 0: the
-                                       one-parameter model for every lens (paper) */
+                                       any other lens with k2 about the image centre, kept where
+                                       the lines determine it and it predicts held-out lines
+                                       (photos) better, in one photo significantly so (1; needs
+                                       Ceres); 0: the one-parameter model for every lens (paper) */
 } ld_params;
 
 /** Sets every field of *params to its default. params->struct_size must be set first:

@@ -74,7 +74,7 @@
     X(REFINEMENT, ENUM, model, "model", model, 0, 0, 3, CLOSED, "k1|k1-center|k1k2-center|k1k2", \
       "model fitted (past k1: needs Ceres)") \
     X(REFINEMENT, BOOL, extendStrongLenses, "one-parameter", extend_strong_lenses, 1, 0, 1, CLOSED, "", \
-      "k2 and centre too for strong lenses, if determined") \
+      "k2 (and for strong lenses the centre) if determined") \
     X(REFINEMENT, DOUBLE, newtonStep, "newton-step", newton_step, 1e-4, 1e-12, 0.1, CLOSED, "", \
       "Newton: finite-difference step h of E(p)") \
     X(REFINEMENT, DOUBLE, newtonTolerance, "newton-tolerance", newton_tolerance, 1e-8, 0.0, 1.0, CLOSED, "", \

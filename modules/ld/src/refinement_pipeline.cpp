@@ -795,15 +795,17 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                    p0, refined.p, pSearched[0], pSearched[1]));
 
     /* The second term, where the caller allows it: for a strong barrel lens (kStrongBarrelKappa)
-    with the centre, in one photo or several; for any other lens with the centre fixed, in a joint
-    estimate (kSecondTermPhotos). */
+    with the centre, in one photo or several; for any other lens with the centre fixed, kept in a
+    joint estimate (kSecondTermPhotos) on the same terms, in one photo only when its held-out lines
+    prefer it significantly (kSinglePhotoSecondTermZ). */
     const double kappaK1 = refined.model.k1 * rMax * rMax;
     int photosWithLines = 0;
     for (const ImageLines& im : images)
         photosWithLines += !im.lines.empty();
     const bool strongBarrel = kappaK1 <= kStrongBarrelKappa;
-    const bool automatic = mayExtend && (strongBarrel || photosWithLines >= kSecondTermPhotos);
+    const bool automatic = mayExtend;
     const int extendedKind = !automatic ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
+    const double minGainZ = strongBarrel || photosWithLines >= kSecondTermPhotos ? 0.0 : kSinglePhotoSecondTermZ;
     out.automaticModel = automatic;
     if (extendedKind != MODEL_K1)
     {
@@ -933,7 +935,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                             gain.push_back((lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
                                            (double)l.points.size());
                 }
-                keep = keep && signedRankZ(gain) > 0;
+                keep = keep && signedRankZ(gain) > minGainZ;
             }
         }
         if (automatic && (ranOff || !keep))

@@ -27,17 +27,25 @@ its lines determine them and predict held-out lines better than one parameter (r
 stereographic lens is a division model exactly: its held-out lines prefer the extension only by
 chance, and then it costs the extended model's noise. */
 const double kStrongBarrelKappa = -0.4;
-/** A joint estimate over at least this many photos also tries the second term, about the image
-centre (MODEL_K1K2), for a lens of any other strength: a rectilinear lens's distortion is the
-polynomial of its optics (Brown's model, OpenCV's k1, k2), which no one-parameter division model
-is; their r^4 terms differ (by a factor 3 for OpenCV's k1 alone), and action-camera photos
-re-lensed to k1 = -0.1 over 100 degrees put the best division model 0.89 px from it
-(doc/accuracy.md). In one photo that term cannot be told from the scene's own curved things (the
-same re-lensed photos: one photo's median 2.33 -> 1.18 px with it, but a null lens's 0.31 -> 0.51
-and a mild pincushion's 0.74 -> 0.96); across photos the lens is what they share, and the
-cross-validation holds out whole photos (refineStage3). The centre stays fixed: a mild lens's
-lines barely determine it (one photo's corner uncertainty 1.8 to 3.1 px with it, 0.3 without). */
+/** A lens of any other strength is fitted with the second term about the image centre
+(MODEL_K1K2) too: a rectilinear lens's distortion is the polynomial of its optics (Brown's model,
+OpenCV's k1, k2), which no one-parameter division model is; their r^4 terms differ (by a factor 3
+for OpenCV's k1 alone), and action-camera photos re-lensed to k1 = -0.1 over 100 degrees put the
+best division model 0.98 px from it (doc/accuracy.md). Over at least this many photos the term is
+kept on the strong lenses' terms (the held-out photos' lines prefer it, z > 0): across photos the
+lens is what they share, and the cross-validation holds out whole photos (refineStage3). The
+centre stays fixed: a mild lens's lines barely determine it (one photo's corner uncertainty 1.8 to
+3.1 px with it, 0.3 without). */
 const int kSecondTermPhotos = 2;
+/** In one photo the term is kept only when its held-out lines prefer it beyond chance: the
+signed-rank z of their gains above this, a one-sided test at 2.5 %. The halves of one photo are
+alternate lines of one scene: a bent sheet or a curved facade that the term straightens lies in
+both halves, so a z merely above 0 follows the scene about as often as the lens. Measured on the
+re-lensed action-camera photos (21 each, doc/accuracy.md), median (worst) whole-image error with
+one parameter / with z > 0 / with this bar: k1 = -0.1 (floor 0.98 px) 2.47 (4.18) / 1.22 (8.32) /
+1.22 (3.12); no distortion 0.32 / 0.51 / 0.32; pincushion k1 = 0.05 (floor 0.18) 0.77 / 0.96 /
+0.86; barrel k1 = -0.05 (floor 0.22) 0.77 / 0.88 / 0.88. */
+const double kSinglePhotoSecondTermZ = 1.96;
 /** The extended model replaces the one-parameter one only while one standard deviation of it moves
 no corner by more than this (px): the verdict's bound on a model's uncertainty
 (estimate_confidence.cpp), so the second term never trades the one-parameter model's bias for an
@@ -93,7 +101,9 @@ lines are not straight lines under one distortion. With the one-parameter model 
 Ceres there, a lens with kappa <= kStrongBarrelKappa is fitted with k2 and the centre as well,
 which are kept when they are determined (corner uncertainty at most kMaxExtendedCornerStd),
 predict held-out lines better than one parameter does (cross-validation) and the fit does not run
-off; so is any other lens, with k2 about the image centre, over kSecondTermPhotos images or more;
+off; so is any other lens, with k2 about the image centre, on the same terms over kSecondTermPhotos
+images or more and in one image when its held-out lines want it significantly
+(kSinglePhotoSecondTermZ);
 Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
 past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of

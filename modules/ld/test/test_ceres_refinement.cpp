@@ -451,15 +451,15 @@ TEST(CeresRefinement, K1K2CenterFollowsATwoParameterLensToTheCorners)
         EXPECT_LT(err2, 1.0) << "k1k2-center: corners off by " << err2 << " px";
         EXPECT_TRUE(m.isOneToOne(maxRadius(img.size(), m.center)));
         EXPECT_NEAR(r.p, truth.pForImage(img.size()), 0.01);
-        // The default (model k1) fits the second term itself where the one-parameter estimate says
-        // the lens is strong barrel (kappa <= -0.4: here the second lens; the others' one-parameter
-        // kappas are -0.24 and -0.38, where the rule does not run) and the lines determine it.
+        // The default (model k1) fits the second term and the centre itself where the one-parameter
+        // estimate says the lens is strong barrel (kappa <= -0.4: here the second lens; the others'
+        // one-parameter kappas are -0.24 and -0.38) and the lines determine them.
         {
             EstimationReport rd, r1;
             const DivisionModel md = estimateDivisionModel(img, EstimationParams(), rd);
             EstimationParams one;
             one.extendStrongLenses = false;
-            estimateDivisionModel(img, one, r1);
+            const DivisionModel m1d = estimateDivisionModel(img, one, r1);
             EXPECT_EQ(r1.fittedModel, MODEL_K1);
             if (r1.kappa <= cv::ld::detail::kStrongBarrelKappa)
             {
@@ -467,7 +467,14 @@ TEST(CeresRefinement, K1K2CenterFollowsATwoParameterLensToTheCorners)
                 EXPECT_LT(cornerError(md, truth, img.size()), 1.0);
             }
             else
-                EXPECT_EQ(rd.fittedModel, MODEL_K1);
+            {   // a milder lens gets k2 about the image centre at most (kSinglePhotoSecondTermZ),
+                // which cannot follow these off-centre lenses to the corners (measured: 16 px
+                // instead of 32 for the first, 32 instead of 31 for the third) but never strays far
+                // from what one parameter does
+                EXPECT_TRUE(rd.fittedModel == MODEL_K1 || rd.fittedModel == MODEL_K1K2) << rd.fittedModel;
+                EXPECT_EQ(md.center, imageCenter(img.size()));
+                EXPECT_LT(cornerError(md, truth, img.size()), 1.1 * cornerError(m1d, truth, img.size()));
+            }
         }
         // Neither one-parameter model reaches the corners.
         params.extendStrongLenses = false;

@@ -317,5 +317,46 @@ TEST(JointEstimation, AOneParameterLensLosesNothingToTheRule)
     EXPECT_NEAR(report.joint.p, 0.4, 0.01);
 }
 
+// One photo of a mild lens that one parameter cannot follow: the default fits k2 about the image
+// centre and keeps it, since the photo's held-out lines prefer it well beyond chance
+// (kSinglePhotoSecondTermZ); one parameter misses the corners by 8 to 24 px. A lens that is the
+// paper's model exactly keeps its one parameter in every photo: its held-out lines gain from the
+// term only by chance, which that bar turns away.
+TEST(JointEstimation, OnePhotoOfAMildLensGetsItsSecondTermWhereItsLinesWantIt)
+{
+    if (!haveCeresRefinement())
+        GTEST_SKIP() << "this build of ld has no Ceres: the second term needs it";
+    DivisionModel truth;
+    const std::vector<Mat> images = fourScenes(0.4, 0.1, truth);
+    int close = 0;
+    for (size_t i = 0; i < images.size(); ++i)
+    {
+        SCOPED_TRACE(cv::format("scene %d", (int)i));
+        EstimationReport r, r1;
+        const DivisionModel m = estimateDivisionModel(images[i], EstimationParams(), r);
+        EstimationParams one;
+        one.extendStrongLenses = false;
+        const DivisionModel m1 = estimateDivisionModel(images[i], one, r1);
+        ASSERT_GT(r1.kappa, cv::ld::detail::kStrongBarrelKappa); // not the strong-lens rule
+        EXPECT_EQ(r.fittedModel, MODEL_K1K2);
+        EXPECT_EQ(m.center, imageCenter(images[i].size()));
+        const double err = cornerDistance(m, truth, images[i].size()), err1 = cornerDistance(m1, truth, images[i].size());
+        EXPECT_GT(err1, 5.0);
+        EXPECT_LT(err, 0.6 * err1);
+        close += err < 1.0;
+    }
+    EXPECT_GE(close, 3);
+
+    const std::vector<Mat> exact = fourScenes(0.4, 0.0, truth);
+    for (size_t i = 0; i < exact.size(); ++i)
+    {
+        EstimationReport r;
+        const DivisionModel m = estimateDivisionModel(exact[i], EstimationParams(), r);
+        EXPECT_EQ(r.fittedModel, MODEL_K1) << "scene " << i;
+        EXPECT_NEAR(r.p, 0.4, 0.01) << "scene " << i;
+        EXPECT_LT(cornerDistance(m, truth, exact[i].size()), 2.0) << "scene " << i;
+    }
+}
+
 } // namespace
 } // namespace opencv_test

@@ -84,15 +84,15 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     CV_PROP_RW int    model;           //!< a DistortionModelKind (MODEL_K1)
     /** With model = MODEL_K1 (the paper's one-parameter model): a strong barrel lens (kappa =
     k1 r_max^2 <= -0.4, where one parameter cannot follow a fisheye or action camera's projection
-    to the corners) is also fitted with k2 and the centre (MODEL_K1K2_CENTER); and a joint estimate
-    over two photos or more of any other lens with k2 about the image centre (MODEL_K1K2: a
-    rectilinear lens's polynomial distortion is no one-parameter division model, and across photos
-    its second term can be told from each scene's own curved things). That model is kept only where
-    the lines determine it (one standard deviation moves no corner by more than 1 px), it predicts
-    lines it was not fitted to better than one parameter does (two-fold cross-validation: over the
-    lines of one photo, over the photos of a joint estimate; the sign of a signed-rank statistic)
-    and it does not run off; EstimationReport::fittedModel says which model was returned. Needs
-    Ceres (without it the rule does not run). true by default.
+    to the corners) is also fitted with k2 and the centre (MODEL_K1K2_CENTER); and any other lens
+    with k2 about the image centre (MODEL_K1K2: a rectilinear lens's polynomial distortion is no
+    one-parameter division model). That model is kept only where the lines determine it (one
+    standard deviation moves no corner by more than 1 px), it predicts lines it was not fitted to
+    better than one parameter does (two-fold cross-validation: over the lines of one photo, over
+    the photos of a joint estimate; a signed-rank statistic, above 0, or for k2 about the centre
+    in one photo above 1.96, since there the two halves share the scene's own curved things) and
+    it does not run off; EstimationReport::fittedModel says which model was returned. Needs Ceres
+    (without it the rule does not run). true by default.
     false (ld_correct --one-parameter): the paper's one-parameter model is returned for every lens
     (as for exports to tools that take one coefficient). It does not affect a circular fisheye's
     disc (always MODEL_K1K2_CENTER) nor an explicit model = MODEL_K1_CENTER, MODEL_K1K2_CENTER or
