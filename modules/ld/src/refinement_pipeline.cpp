@@ -242,7 +242,7 @@ void mergeCollinear(std::vector<DetectedLine>& lines, const DivisionModel& model
     const double maxAngle = params.maxAngle * CV_PI / 180.0;
     // Each line's points corrected once (the model does not change here), not once per pair of
     // lines: on building.png a pass went from 0.6 to 0.3 ms, in every round; inlined, with the
-    // storage reserved, to 0.1 ms.
+    // storage reserved, to 0.05-0.08 ms.
     std::vector<std::vector<Point2d>> corrected(lines.size());
     for (size_t j = 0; j < lines.size(); ++j)
     {
@@ -518,7 +518,9 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
         steps.push_back(dx);
         return (int)steps.size() - 1;
     };
-    std::vector<Vec4i> terms; // per pair a <= b: the indices of its values in `steps`
+    // per pair a <= b: the indices of its values in `steps` (each index names the step its own
+    // offset() pushed, whatever the order in which a call's arguments are evaluated)
+    std::vector<Vec4i> terms;
     for (int a = 0; a < n; ++a)
         for (int b = a; b < n; ++b)
         {
