@@ -805,10 +805,9 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     for (const ImageLines& im : images)
         photosWithLines += !im.lines.empty();
     const bool strongBarrel = kappaK1 <= kStrongBarrelKappa;
-    const bool automatic = mayExtend;
-    const int extendedKind = !automatic ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
+    const int extendedKind = !mayExtend ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
     const double minGainZ = strongBarrel || photosWithLines >= kSecondTermPhotos ? 0.0 : kSinglePhotoSecondTermZ;
-    out.automaticModel = automatic;
+    out.automaticModel = mayExtend;
     if (extendedKind != MODEL_K1)
     {
         /* The extended models start from the one-parameter rounds' model and lines. Their lines
@@ -867,13 +866,13 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         res.error = straightnessError(lines, res.model);
         res.iterations = iterations;
         res.error0 = straightnessError(lines, model0);
-        if (!automatic) // asked for: its run is reported, kept or not; the rule's only when kept
+        if (!mayExtend) // asked for: its run is reported, kept or not; the rule's only when kept
             out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
         const double extRMax = radiusAbout(res.model.center);
         const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
         bool keep = true;
-        if (automatic && !ranOff)
+        if (mayExtend && !ranOff)
         {   // kept only where the lines determine it (kMaxExtendedCornerStd)
             refitAt(lines, res.model);
             Stage3Outcome trial = out;
@@ -887,7 +886,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 does: two-fold cross-validation (the halves: below), each held-out line's gain its
                 sum of squared distances under one parameter minus under the extended model, both
                 fitted on the other half. The extension is kept when the
-                gains lean positive by Wilcoxon's signed-rank statistic (z > 0): a choice between two
+                gains lean positive by Wilcoxon's signed-rank statistic (z > minGainZ: 0 here, higher for
+                one photo of a milder lens, kSinglePhotoSecondTermZ says why): a choice between two
                 models by their predictive error, not a test that protects the paper's model, since
                 the two mistakes do not cost alike. A needless extension (a lens the division model
                 fits exactly, a stereographic one or a render, whose held-out lines gain only by
@@ -940,7 +940,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 keep = keep && signedRankZ(gain) > minGainZ;
             }
         }
-        if (automatic && (ranOff || !keep))
+        if (mayExtend && (ranOff || !keep))
             ; // the one-parameter model stays, as asked for; fittedModel says which was returned
         else if (ranOff)
         {
