@@ -36,17 +36,32 @@ Mat toGray(InputArray image, const char* argName, double& scale)
     or float. Rounding the weighted sum to 8 bits moves edge points across the percentile
     thresholds and non-maximum suppression's ties: the same photo gave p = 2.613 as 8-bit BGR and
     2.650 as 16-bit (building.png), 2.56 and 2.18 (a fisheye). */
-    Mat colour = src;
-    if (cn > 1 && depth == CV_8U)
+    if (cn > 1)
     {
-        colour = Mat();
-        colour.allocator = largeBufferAllocator();
-        src.convertTo(colour, CV_16U, 257.0);
+        /* In stripes of rows side by side: both steps act on each pixel alone, so the grey image
+        is the one of converting the whole image at once, bit for bit, and a stripe's widened
+        rows stay in the cache. Done whole and serially, the conversion was 1.4 ms of the 8.6 ms
+        of building.png's stage 1. */
+        gray.create(src.size(), CV_MAKETYPE(depth == CV_8U ? CV_16U : depth, 1));
+        const int code = cn == 3 ? COLOR_BGR2GRAY : COLOR_BGRA2GRAY;
+        const int stripeRows = 64;
+        const int stripes = (src.rows + stripeRows - 1) / stripeRows;
+        parallel_for_(Range(0, stripes), [&](const Range& r) {
+            Mat wide; // one stripe's colour widened to 16 bits, reused by the stripes of this range
+            for (int t = r.start; t < r.end; ++t)
+            {
+                const int y0 = t * stripeRows, y1 = std::min(src.rows, y0 + stripeRows);
+                Mat colour = src.rowRange(y0, y1);
+                if (depth == CV_8U)
+                {
+                    colour.convertTo(wide, CV_16U, 257.0);
+                    colour = wide;
+                }
+                Mat out = gray.rowRange(y0, y1); // the right size and type: cvtColor writes into it
+                cvtColor(colour, out, code);
+            }
+        });
     }
-    if (cn == 3)
-        cvtColor(colour, gray, COLOR_BGR2GRAY);
-    else if (cn == 4)
-        cvtColor(colour, gray, COLOR_BGRA2GRAY);
     else
         gray = src;
     scale = 1.0;

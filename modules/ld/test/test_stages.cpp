@@ -96,6 +96,46 @@ TEST(Edges, AcceptsEveryDocumentedType)
         }
 }
 
+TEST(Edges, ColourIsConvertedToGreyAsOneImage)
+{
+    /* Stage 1 converts colour to grey in stripes of rows, side by side: the edges must be those of
+    the grey image converted whole (widened to 16 bits first when 8-bit), point for point. Several
+    stripes, a width that is no multiple of a vector, a view into a larger image, every depth. */
+    RNG rng(17);
+    Mat noise(331, 263, CV_32FC3);
+    rng.fill(noise, RNG::UNIFORM, 0.0, 50.0);
+    std::vector<Mat> planes{ renderStepEdge(Size(263, 331), 0.3), renderStepEdge(Size(263, 331), 1.2),
+                             renderStepEdge(Size(263, 331), 2.5) };
+    Mat base;
+    merge(planes, base);
+    base = (0.7 * base + noise) / 255.0; // grey levels 42 to 190, in [0, 1]
+    for (int depth : { CV_8U, CV_16U, CV_32F })
+        for (int cn : { 3, 4 })
+        {
+            Mat colour;
+            base.convertTo(colour, depth, depth == CV_8U ? 255.0 : depth == CV_16U ? 65535.0 : 1.0);
+            if (cn == 4)
+                cvtColor(colour, colour, COLOR_BGR2BGRA);
+            Mat larger(colour.rows + 6, colour.cols + 9, colour.type(), Scalar::all(0));
+            colour.copyTo(larger(Rect(4, 2, colour.cols, colour.rows)));
+            const Mat view = larger(Rect(4, 2, colour.cols, colour.rows));
+            Mat wide = view, grey;
+            if (depth == CV_8U)
+                view.convertTo(wide, CV_16U, 257.0);
+            cvtColor(wide, grey, cn == 3 ? COLOR_BGR2GRAY : COLOR_BGRA2GRAY);
+            std::vector<Point2f> pts, greyPts;
+            std::vector<float> ori, greyOri;
+            detectOrientedEdges(view, pts, ori);
+            detectOrientedEdges(grey, greyPts, greyOri);
+            ASSERT_GT(pts.size(), 100u) << "depth " << depth << " channels " << cn;
+            ASSERT_EQ(pts.size(), greyPts.size()) << "depth " << depth << " channels " << cn;
+            EXPECT_EQ(0, std::memcmp(pts.data(), greyPts.data(), pts.size() * sizeof(Point2f)))
+                << "depth " << depth << " channels " << cn;
+            EXPECT_EQ(0, std::memcmp(ori.data(), greyOri.data(), ori.size() * sizeof(float)))
+                << "depth " << depth << " channels " << cn;
+        }
+}
+
 //! Straight lines of the corrected plane sampled as distorted edge points with orientations.
 struct DistortedLines
 {
