@@ -790,11 +790,21 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         return out;
     }
     if (ranAway)
+    {   // which of the three bounds it crossed, so that the user is told the right one
+        const size_t lines = lineCount(images);
+        const double top = std::max(pSearched[1], kMaxSearchedP) + kBeyondSearchedP;
+        const String where = refined.p < kFoldMargin - 0.5
+                                 ? String("at the fold p = -0.5, where the model would fold the image")
+                             : refined.p > top
+                                 ? format("past p = %.0f, beyond any lens ld searches for", top)
+                                 : format("%.3f away, farther than the %.2f it moves when the Hough peak is the lines' own",
+                                          std::abs(refined.p - p0), maxShift);
         CV_Error_(Error::StsObjectNotFound,
-                  ("no lines found: the detected edges are not straight lines under one distortion (the refinement "
-                   "ran away from the Hough estimate p0 = %.2f to p = %.3f, past the searched range [%.2f, %.2f] or "
-                   "to the fold p = -0.5)",
-                   p0, refined.p, pSearched[0], pSearched[1]));
+                  ("no lines found: the %zu line%s found do%s not agree with the Hough peak (the refinement went from "
+                   "the Hough estimate p0 = %.2f to p = %.3f, %s): they are not straight lines under one distortion, "
+                   "or too few to tell",
+                   lines, lines == 1 ? "" : "s", lines == 1 ? "es" : "", p0, refined.p, where.c_str()));
+    }
 
     /* The second term, where the caller allows it: for a strong barrel lens (kStrongBarrelKappa)
     with the centre, in one photo or several; for any other lens with the centre fixed, kept in a

@@ -105,6 +105,34 @@ TEST(BadInput, ImagesWithoutLinesGiveTheNoLinesOutcome)
     }
 }
 
+TEST(BadInput, ARunawaySaysWhichBoundTheRefinementCrossed)
+{
+    /* One straight line (its two edges) off the centre: the sum of the 30 best Hough lines is
+    highest at p0 = 2.9, where the bent line splits into several peaks, and the refinement goes
+    to the line's own p = 0, farther than the runaway bound. The message must name that bound,
+    not the searched range or the fold, and say how many lines there were. */
+    Mat img(480, 640, CV_8UC3, Scalar::all(40));
+    line(img, Point(0, 100), Point(639, 130), Scalar::all(230), 3);
+    try
+    {
+        estimateDivisionModel(img, EstimationParams());
+        FAIL() << "expected no lines found";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_EQ(e.code, Error::StsObjectNotFound);
+        EXPECT_EQ(e.err.rfind("no lines found: the 2 lines found do not agree with the Hough peak (the refinement "
+                              "went from the Hough estimate p0 = 2.90 to p = ",
+                              0),
+                  0u)
+            << e.err;
+        EXPECT_NE(e.err.find(", 2.900 away, farther than the 1.95 it moves when the Hough peak is the lines' own): "
+                             "they are not straight lines under one distortion, or too few to tell"),
+                  std::string::npos)
+            << e.err;
+    }
+}
+
 TEST(BadInput, StageFunctions)
 {
     std::vector<Point2f> pts(3, Point2f(1, 1));
