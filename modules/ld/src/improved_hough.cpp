@@ -136,11 +136,19 @@ float thresholdHint(int i, const std::vector<double>& grid, const std::vector<do
 const size_t kMaxPointsForWaves = 62500;
 
 /** Accumulators for the values of p voted at once (scoreIndices), one per thread, made as needed:
-their buffers serve from one p to the next. */
+their buffers serve from one p to the next, and from one search to the next (keptPool). */
 class AccumulatorPool
 {
 public:
-    explicit AccumulatorPool(const detail::HoughGeometry& geometry) : geometry_(geometry) {}
+    AccumulatorPool(double angleStepDeg, double distanceStep, double maxAngleDeg)
+        : angleStepDeg_(angleStepDeg), distanceStep_(distanceStep), maxAngleDeg_(maxAngleDeg),
+          geometry_(angleStepDeg, distanceStep, maxAngleDeg)
+    {
+    }
+    bool serves(double angleStepDeg, double distanceStep, double maxAngleDeg) const
+    {
+        return angleStepDeg == angleStepDeg_ && distanceStep == distanceStep_ && maxAngleDeg == maxAngleDeg_;
+    }
     detail::HoughAccumulator& operator[](size_t k)
     {
         while (pool_.size() <= k)
@@ -149,9 +157,23 @@ public:
     }
 
 private:
-    const detail::HoughGeometry& geometry_;
+    double angleStepDeg_, distanceStep_, maxAngleDeg_;
+    detail::HoughGeometry geometry_; // the accumulators refer to it: it lives as long as they do
     std::vector<std::unique_ptr<detail::HoughAccumulator>> pool_;
 };
+
+/** The accumulators of this thread's last search, kept for its next one (a batch, a video's
+frames, a benchmark's repetitions). Their buffers (the points sorted by angle, each worker's rows,
+counts and bands: about 1.5 MB for building.png's 38 000 edge points) are hundreds of kilobytes
+each, a size glibc serves with fresh mappings, so made anew for every search they cost a page
+fault per 4 kB touched: measured on building.png, 680 faults and 2.8 ms of its 41 ms Hough stage
+per estimate, hidden before only because stage 1 freed a larger buffer, which raises glibc's
+mapping threshold. A search takes the pool out and puts it back when it ends, so that a search
+nested in another on the same thread (none today) would make its own. Images with more than
+kMaxPointsForKeptPool edge points (a photo of about 3 MP) release theirs, as stage 1 does its
+buffers above 32 MiB: the pool grows with the points. */
+thread_local std::unique_ptr<AccumulatorPool> keptPool;
+const size_t kMaxPointsForKeptPool = 150000;
 
 /** Scores the given indices of the p grid, each p with the threshold hint of the nearest p scored
 before it. With several threads, the indices go in waves of one p per thread, each p voted on one
@@ -245,8 +267,10 @@ HoughResult detail::houghDivisionLines(const HoughInput& in, const EstimationPar
     std::vector<int> all(count);
     for (int i = 0; i < count; ++i)
         all[i] = i;
-    const detail::HoughGeometry geometry(params.angleStep, params.distanceStep, params.maxAngle);
-    AccumulatorPool acc(geometry);
+    std::unique_ptr<AccumulatorPool> pool = std::move(keptPool);
+    if (!pool || !pool->serves(params.angleStep, params.distanceStep, params.maxAngle))
+        pool.reset(new AccumulatorPool(params.angleStep, params.distanceStep, params.maxAngle));
+    AccumulatorPool& acc = *pool;
     std::vector<double> sampleScoresOut(count, std::numeric_limits<double>::quiet_NaN());
     if (!params.fastSearch)
         scoreIndices(in, result.pValues, all, params, acc, result.scores, lines);
@@ -299,6 +323,8 @@ HoughResult detail::houghDivisionLines(const HoughInput& in, const EstimationPar
                     result.coarseScores[i] = sampleScoresOut[i] * ratio[ratio.size() / 2];
         }
     }
+    if (in.centered.size() <= kMaxPointsForKeptPool)
+        keptPool = std::move(pool);
 
     // p0: the largest score; the first one on ties, as Algorithm 1's strict '>' does.
     int best = -1;

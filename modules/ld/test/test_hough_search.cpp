@@ -211,6 +211,51 @@ TEST(HoughVoting, ThresholdedVotesEqualVotesFromScratch)
     }
 }
 
+/* A thread keeps its accumulators from one search to the next (improved_hough.cpp, keptPool):
+buffers grown by a larger image, or made for another geometry, must vote a later search exactly
+as new ones do. Each search is checked against votes from scratch, and the first one against its
+repetition after the others. */
+TEST(HoughVoting, AccumulatorsKeptFromAnotherSearchVoteAsNewOnes)
+{
+    const Mat small = render(SearchCase{ SCENE_FACADE, Size(640, 480), 0.8, 3.0, 0 }, 3);
+    const Mat large = render(SearchCase{ SCENE_SEGMENTS, Size(1280, 960), 2.1, 3.0, 0 }, 4);
+    std::vector<Point2f> ps, pl;
+    std::vector<float> os, ol;
+    detectOrientedEdges(small, ps, os);
+    detectOrientedEdges(large, pl, ol);
+    EstimationParams params, finer;
+    params.fastSearch = finer.fastSearch = false;
+    finer.angleStep = 0.5 * params.angleStep;
+    auto checkAgainstScratch = [&](const HoughResult& r, const std::vector<Point2f>& pts,
+                                   const std::vector<float>& ori, Size size, const EstimationParams& pr,
+                                   const char* what) {
+        for (size_t i = 0; i < r.pValues.size(); i += 4)
+        {
+            std::vector<HoughLine> lines;
+            EXPECT_EQ(houghScoreAtP(pts, ori, size, r.pValues[i], pr, lines), r.scores[i])
+                << what << " p " << r.pValues[i];
+        }
+    };
+    const HoughResult first = houghDivisionLines(ps, os, small.size(), params);
+    checkAgainstScratch(first, ps, os, small.size(), params, "small, first");
+    const HoughResult big = houghDivisionLines(pl, ol, large.size(), params);
+    checkAgainstScratch(big, pl, ol, large.size(), params, "large after small");
+    const HoughResult fine = houghDivisionLines(ps, os, small.size(), finer);
+    checkAgainstScratch(fine, ps, os, small.size(), finer, "small, finer angles, after large");
+    const HoughResult again = houghDivisionLines(ps, os, small.size(), params);
+    ASSERT_EQ(again.scores.size(), first.scores.size());
+    for (size_t i = 0; i < first.scores.size(); ++i)
+        EXPECT_EQ(again.scores[i], first.scores[i]) << "p " << first.pValues[i];
+    EXPECT_EQ(again.p0, first.p0);
+    ASSERT_EQ(again.lines.size(), first.lines.size());
+    for (size_t j = 0; j < first.lines.size(); ++j)
+    {
+        EXPECT_EQ(again.lines[j].angle, first.lines[j].angle) << "line " << j;
+        EXPECT_EQ(again.lines[j].distance, first.lines[j].distance) << "line " << j;
+        EXPECT_EQ(again.lines[j].votes, first.lines[j].votes) << "line " << j;
+    }
+}
+
 // A flat curve's other starts: its local maxima other than p0, strongest first, more than 3 steps
 // from p0 and from each other, at most kMaxAlternativeStarts; none when the curve has a peak.
 TEST(FlatCurveStarts, AreTheOtherSeparatePeaksStrongestFirst)
