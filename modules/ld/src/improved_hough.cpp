@@ -164,14 +164,14 @@ private:
 
 /** The accumulators of this thread's last search, kept for its next one (a batch, a video's
 frames, a benchmark's repetitions). Their buffers (the points sorted by angle, each worker's rows,
-counts and bands: about 1.5 MB for building.png's 38 000 edge points) are hundreds of kilobytes
-each, a size glibc serves with fresh mappings, so made anew for every search they cost a page
-fault per 4 kB touched: measured on building.png, 680 faults and 2.8 ms of its 41 ms Hough stage
-per estimate, hidden before only because stage 1 freed a larger buffer, which raises glibc's
-mapping threshold. A search takes the pool out and puts it back when it ends, so that a search
-nested in another on the same thread (none today) would make its own. Images with more than
-kMaxPointsForKeptPool edge points (a photo of about 3 MP) release theirs, as stage 1 does its
-buffers above 32 MiB: the pool grows with the points. */
+counts and bands) are hundreds of kilobytes each, a size glibc serves with fresh mappings, so
+made anew for every search they cost a page fault per 4 kB touched: measured on building.png's
+38 000 edge points, 680 faults (2.8 MB) and 2.8 ms of its 41 ms Hough stage per estimate, hidden
+before only because stage 1 freed a larger buffer, which raises glibc's mapping threshold. A
+search takes the pool out and puts it back when it ends, so that a search nested in another on
+the same thread (none today) would make its own. Images with more than kMaxPointsForKeptPool edge
+points (four times building.png's) release theirs, as stage 1 does its buffers above 32 MiB: the
+pool grows with the points. */
 thread_local std::unique_ptr<AccumulatorPool> keptPool;
 const size_t kMaxPointsForKeptPool = 150000;
 
