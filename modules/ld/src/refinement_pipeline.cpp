@@ -599,26 +599,36 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
     std::vector<Point2d> corrected(grid.size());
     for (size_t g = 0; g < grid.size(); ++g)
         corrected[g] = m.undistortPoint(grid[g]);
+    /* The similarity's design matrix A (zoom and turn about the centre, shift) depends on the grid
+    alone, not on the change: what is left at the far corner is the fixed linear map
+    (I - A A^+) of the displacements, of which only its two rows are needed, made once. */
+    const int rows = (int)grid.size() * 2;
+    Mat A(rows, 4, CV_64F);
+    for (size_t g = 0; g < grid.size(); ++g)
+    {
+        const Point2d c = grid[g] - m.center;
+        const int r = (int)g * 2;
+        A.at<double>(r, 0) = c.x, A.at<double>(r, 1) = -c.y, A.at<double>(r, 2) = 1, A.at<double>(r, 3) = 0;
+        A.at<double>(r + 1, 0) = c.y, A.at<double>(r + 1, 1) = c.x, A.at<double>(r + 1, 2) = 0, A.at<double>(r + 1, 3) = 1;
+    }
+    Mat pseudoInverse;
+    invert(A, pseudoInverse, DECOMP_SVD);
+    Mat leftAtFar = -A.rowRange((int)far * 2, (int)far * 2 + 2) * pseudoInverse;
+    leftAtFar.at<double>(0, (int)far * 2) += 1;
+    leftAtFar.at<double>(1, (int)far * 2 + 1) += 1;
     // residual at the far corner after the least-squares similarity, for a change dx
     auto residual = [&](const double* dx) {
         const DivisionModel q = modelAt(dx);
-        Mat A((int)grid.size() * 2, 4, CV_64F), b((int)grid.size() * 2, 1, CV_64F);
+        Mat b(rows, 1, CV_64F);
         for (size_t g = 0; g < grid.size(); ++g)
         {
             const Point2d src = q.distortPoint(corrected[g]);
             const Point2d u = std::isfinite(src.x) ? src - grid[g] : Point2d(0, 0);
-            const Point2d c = grid[g] - m.center;
-            const int r = (int)g * 2;
-            A.at<double>(r, 0) = c.x, A.at<double>(r, 1) = -c.y, A.at<double>(r, 2) = 1, A.at<double>(r, 3) = 0;
-            A.at<double>(r + 1, 0) = c.y, A.at<double>(r + 1, 1) = c.x, A.at<double>(r + 1, 2) = 0,
-                              A.at<double>(r + 1, 3) = 1;
-            b.at<double>(r) = u.x;
-            b.at<double>(r + 1) = u.y;
+            b.at<double>((int)g * 2) = u.x;
+            b.at<double>((int)g * 2 + 1) = u.y;
         }
-        Mat sim;
-        solve(A, b, sim, DECOMP_SVD);
-        const Mat left = b - A * sim;
-        return Point2d(left.at<double>((int)far * 2), left.at<double>((int)far * 2 + 1));
+        const Mat left = leftAtFar * b;
+        return Point2d(left.at<double>(0), left.at<double>(1));
     };
     Mat J(2, n, CV_64F);
     const double e = 1e-4;
@@ -703,14 +713,19 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     are those that are straight *at p0*, which pulls the refined p back towards p0 (measured: up
     to 0.05 on synthetic images with p off the grid). So the lines are refitted at the refined
     model, the points re-associated and E minimised again, until p settles; the paper does one
-    round. */
+    round. The association is discrete: a point at the edge of the max_d band can join at one
+    round's model and leave at the next, and p then alternates between two values for ever
+    (measured: 0.1023 / 0.1030, -0.0215 / -0.0229, 2 to 4 % of their uncertainty). A p that comes
+    back to an earlier round's is such a cycle: any value of it is a fixed point within the
+    association's resolution, and the rounds end there instead of running to their bound. */
     double lastStart = p0; // start of the solve that gave `refined` on the current lines
     int totalIterations = 0;
     auto rounds = [&](double pStart) {
         RefinementResult refined = refineK1(pooled(images), pStart);
         lastStart = pStart;
         totalIterations += refined.iterations;
-        for (int round = 0; round < kMaxAssociationRounds; ++round)
+        AssociationRounds settle(refined.p);
+        for (;;)
         {
             std::vector<ImageLines> again = reassociate(images, refined.model, params);
             if (lineCount(again) == 0)
@@ -718,11 +733,10 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             const double start = refined.p;
             RefinementResult next = refineK1(pooled(again), start);
             totalIterations += next.iterations;
-            const double change = std::abs(next.p - refined.p);
             images = std::move(again);
             refined = next;
             lastStart = start;
-            if (change <= kAssociationTolerance)
+            if (settle.endAt(refined.p))
                 break;
         }
         return refined;

@@ -12,10 +12,38 @@ namespace cv {
 namespace ld {
 namespace detail {
 
-//! Rounds of re-association and refinement after the first refinement.
-const int kMaxAssociationRounds = 8;
-//! They stop when p moves less than this between two rounds.
+/** Rounds of re-association and refinement after the first refinement, at most. They stop when p
+settles or comes back to the p of an earlier round (AssociationRounds; refineStage3 says why a
+cycle ends them), so this bound only ends a slow creep. Measured over the 17 evaluation sets
+(doc/accuracy.md), with the cycles ended: 82 % of 322 one-parameter runs settle within 8 rounds
+and 91 % within 12. The earlier bound of 8 stopped p where it still moved by 0.01 a round
+(building.png: 2.625 -> 2.650 in its last two). */
+const int kMaxAssociationRounds = 12;
+//! They stop when p moves less than this between two rounds, or returns within it to an earlier p.
 const double kAssociationTolerance = 1e-6;
+
+/** When the rounds of re-association and refinement end (refineStage3): when a round's p comes
+within kAssociationTolerance of the p of any round before it, the one just before (p settled) or
+an earlier one (a cycle), or after kMaxAssociationRounds rounds. */
+class AssociationRounds
+{
+public:
+    //! @p p the refinement's p before the first round
+    explicit AssociationRounds(double p) : ps_{ p } {}
+    //! Records the p of the next round; true when the rounds end with it.
+    bool endAt(double p)
+    {
+        bool back = false;
+        for (double q : ps_)
+            back = back || std::abs(p - q) <= kAssociationTolerance;
+        ps_.push_back(p);
+        return back || rounds() >= kMaxAssociationRounds;
+    }
+    int rounds() const { return (int)ps_.size() - 1; }
+
+private:
+    std::vector<double> ps_;
+};
 
 /** A one-parameter kappa = k1 r_max^2 at or below this is a lens one parameter cannot follow to
 the corners: fitted to an equidistant or equisolid fisheye projection (r = f theta, r = 2 f sin

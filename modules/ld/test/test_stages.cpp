@@ -3,6 +3,7 @@
 #include "test_precomp.hpp"
 #include "improved_hough.hpp"        // houghScoreAtP, the reference
 #include "radial_inverse_table.hpp"
+#include "refinement_pipeline.hpp"       // AssociationRounds
 
 #include <opencv2/imgproc.hpp>
 
@@ -259,6 +260,49 @@ TEST(Newton, ConvergesToTheTruePOnExactPoints)
         EXPECT_TRUE(r.converged);
         // E of Equation 11 vanishes at the truth on exact points
         EXPECT_LT(straightnessError(data.truthLines, truth), 1e-6);
+    }
+}
+
+/* The rounds of stage 3 end when p settles or comes back to an earlier round's p (an association
+that alternates between two sets of points), and a slow creep ends at the bound. The sequences
+are those measured on photos: a two-round cycle (webcam960), a creep (building.png). */
+TEST(Stage3, AssociationRoundsEndWhenPSettlesOrComesBack)
+{
+    using cv::ld::detail::AssociationRounds;
+    using cv::ld::detail::kAssociationTolerance;
+    const int kMaxRounds = cv::ld::detail::kMaxAssociationRounds;
+    {   // settles: the third round moves p by less than the tolerance
+        AssociationRounds r(2.5556);
+        EXPECT_FALSE(r.endAt(2.5756));
+        EXPECT_FALSE(r.endAt(2.6009));
+        EXPECT_TRUE(r.endAt(2.6009 + 0.5 * kAssociationTolerance));
+        EXPECT_EQ(r.rounds(), 3);
+    }
+    {   // a two-round cycle ends when p comes back, not at the bound
+        AssociationRounds r(0.1052);
+        EXPECT_FALSE(r.endAt(0.1022536));
+        EXPECT_FALSE(r.endAt(0.1030313));
+        EXPECT_TRUE(r.endAt(0.1022536 + 1e-8));
+        EXPECT_EQ(r.rounds(), 3);
+    }
+    {   // a cycle of three rounds too
+        AssociationRounds r(1.0);
+        EXPECT_FALSE(r.endAt(1.01));
+        EXPECT_FALSE(r.endAt(1.02));
+        EXPECT_FALSE(r.endAt(1.03));
+        EXPECT_TRUE(r.endAt(1.01));
+    }
+    {   // a creep, each round closer but never within the tolerance, ends at the bound
+        AssociationRounds r(2.5);
+        int rounds = 0;
+        double p = 2.5;
+        do
+        {
+            p += 0.01 / (1 + rounds);
+            ++rounds;
+        } while (!r.endAt(p) && rounds < 100);
+        EXPECT_EQ(rounds, kMaxRounds);
+        EXPECT_EQ(r.rounds(), kMaxRounds);
     }
 }
 
