@@ -19,6 +19,12 @@ std::string lensFigure(const ld::EstimationReport& rep)
     return cv::format("kappa = %.4f +- %.4f (no p: the singular circle lies inside the frame)", rep.kappa, rep.kappaStd);
 }
 
+//! "1 line", "28 lines"
+std::string counted(int n, const char* noun)
+{
+    return cv::format("%d %s%s", n, noun, n == 1 ? "" : "s");
+}
+
 } // namespace
 
 void printSummary(const InputResult& r)
@@ -28,19 +34,16 @@ void printSummary(const InputResult& r)
         std::fprintf(stderr, "ld_correct: %s: %s\n", r.image.c_str(), r.failure.message.c_str());
         return;
     }
+    const std::string found = counted(r.report.numLines, "line") + ", " + counted(r.report.numPoints, "point");
     if (r.joint)
-        std::fprintf(stderr, "%s: joint %s (p0 = %.2f) from %zu images, %s; this image: %d lines, %d points, "
-                     "E = %.4g px^2\n",
+        std::fprintf(stderr, "%s: joint %s (p0 = %.2f) from %zu images, %s; this image: %s, E = %.4g px^2\n",
                      r.image.c_str(), lensFigure(r.joint->joint).c_str(), r.report.p0, r.joint->images.size(),
-                     modelFigure(r.model, r.joint->joint.fittedModel).c_str(), r.report.numLines, r.report.numPoints,
-                     r.report.error);
+                     modelFigure(r.model, r.joint->joint.fittedModel).c_str(), found.c_str(), r.report.error);
     else if (r.estimated)
-        std::fprintf(stderr, "%s: %s (p0 = %.2f), %s, %d lines, %d points, E = %.4g px^2 (E(p0) = "
-                     "%.4g), %.0f ms, %s\n",
+        std::fprintf(stderr, "%s: %s (p0 = %.2f), %s, %s, E = %.4g px^2 (E(p0) = %.4g), %.0f ms, %s\n",
                      r.image.c_str(), lensFigure(r.report).c_str(), r.report.p0,
-                     modelFigure(r.model, r.report.fittedModel).c_str(), r.report.numLines,
-                     r.report.numPoints, r.report.error, r.report.error0, r.estimateMs,
-                     r.report.reliable ? "reliable" : "UNRELIABLE (see the warnings)");
+                     modelFigure(r.model, r.report.fittedModel).c_str(), found.c_str(), r.report.error,
+                     r.report.error0, r.estimateMs, r.report.reliable ? "reliable" : "UNRELIABLE (see the warnings)");
     else if (r.rescaledFrom.area() > 0)
         std::fprintf(stderr, "%s: corrected with the saved model (p = %.4f), rescaled from %dx%d to %dx%d\n",
                      r.image.c_str(), r.model.pForImage(r.size), r.rescaledFrom.width, r.rescaledFrom.height,
