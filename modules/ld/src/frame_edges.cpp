@@ -19,6 +19,15 @@ while a flat band of sky or wall in mid-grey is scene, whose lower edge is a rea
 const double kExtremeFraction = 0.04;
 //! A strip is at most this fraction of the image's side (wider bars are content, not frame).
 const double kMaxStripFraction = 0.25;
+/** A flat strip of any other grey level (a sensor's dark rows under an offset, video black at 16
+of 255 decoded without its range expanded) is frame when it ends on a step along the whole side:
+the first row past it differs from the strip's level by more than kStepNoise of the strip's own
+noise (and at least twice kFlatFraction of the range) at this share of its pixels or more. A flat
+band of the scene (sky, a wall) ends where the scene's content begins, which is no line along the
+whole side: most of that row is still the band, within its noise. The share leaves room for scene
+content that happens to have the strip's level next to it. */
+const double kStepShare = 0.9;
+const double kStepNoise = 4.0;
 
 //! Grey levels of row @p y (or column when @p column) of @p image, as double in [0, range].
 std::vector<double> greyLine(const Mat& image, int index, bool column)
@@ -40,28 +49,45 @@ std::vector<double> greyLine(const Mat& image, int index, bool column)
     return v;
 }
 
-//! How many rows (columns) from one side of the image are a flat near-black or near-white strip.
+/** How many rows (columns) from one side of the image are a frame strip: flat and near black or
+near white, or flat at any level and ending on a step along the whole side (kStepShare). */
 int stripWidth(const Mat& image, bool column, bool fromEnd, double range)
 {
     const int n = column ? image.cols : image.rows;
     const int maxWidth = (int)(kMaxStripFraction * n);
-    int width = 0;
+    int extremeWidth = -1, width = 0;
+    double levelSum = 0, varianceSum = 0;
+    std::vector<double> v;
     for (; width < maxWidth; ++width)
     {
         const int index = fromEnd ? n - 1 - width : width;
-        const std::vector<double> v = greyLine(image, index, column);
+        v = greyLine(image, index, column);
         double sum = 0, sq = 0;
         for (double x : v)
         {
             sum += x;
             sq += x * x;
         }
-        const double mean = sum / v.size(), sd = std::sqrt(std::max(0.0, sq / v.size() - mean * mean));
+        const double mean = sum / v.size(), variance = std::max(0.0, sq / v.size() - mean * mean);
         const bool extreme = mean <= kExtremeFraction * range || mean >= (1 - kExtremeFraction) * range;
-        if (sd > kFlatFraction * range || !extreme)
+        if (!extreme && extremeWidth < 0)
+            extremeWidth = width;
+        if (std::sqrt(variance) > kFlatFraction * range)
             break;
+        levelSum += mean;
+        varianceSum += variance;
     }
-    return width;
+    if (extremeWidth < 0)
+        extremeWidth = width;
+    if (extremeWidth > 0 || width == 0 || width == maxWidth)
+        return extremeWidth;
+    // v is the first row past the flat run: a step along (nearly) all of it, or scene
+    const double level = levelSum / width, noise = std::sqrt(varianceSum / width);
+    const double jump = std::max(kStepNoise * noise, 2.0 * kFlatFraction * range);
+    size_t stepped = 0;
+    for (double x : v)
+        stepped += std::abs(x - level) > jump;
+    return (double)stepped >= kStepShare * (double)v.size() ? width : 0;
 }
 
 } // namespace

@@ -44,7 +44,11 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
     sensor's dark strip along its top and left border. The strip's edges are the longest straight
     lines of the picture, straight at p = 0 only; left in, they pulled 19 of these 36 scenes to
     p = 0 and claimed to be reliable (measured with dropFrameEdges disabled). Now every estimate is
-    right to 0.05 or flagged unreliable. */
+    right to 0.05 or flagged unreliable, whether the strip is black, video black (16 of 255: a video
+    frame decoded without expanding its range) or a sensor's dark grey (40): the two grey strips
+    pulled 22 and 23 of the 36 scenes to a wrong p claimed reliable before the step rule. */
+    for (int level : { 0, 16, 40 })
+    {
     int right = 0, flagged = 0, total = 0;
     for (int kind : { SCENE_FACADE, SCENE_CHECKERBOARD, SCENE_SEGMENTS })
         for (int seed = 1; seed <= 6; ++seed)
@@ -66,8 +70,8 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
                 Mat f, photo;
                 img.convertTo(f, CV_32F);
                 Mat(f.mul(mask) + 128.0 * (1.0 - mask)).convertTo(photo, CV_8U);
-                photo.rowRange(0, 2).setTo(Scalar::all(0));
-                photo.colRange(0, 2).setTo(Scalar::all(0));
+                photo.rowRange(0, 2).setTo(Scalar::all(level));
+                photo.colRange(0, 2).setTo(Scalar::all(level));
                 EstimationReport r;
                 try
                 {
@@ -82,12 +86,13 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
                 const bool ok = std::abs(r.p - p) <= 0.05;
                 right += ok;
                 flagged += !ok && !r.reliable;
-                EXPECT_TRUE(ok || !r.reliable) << "kind " << kind << ", seed " << seed << ", p " << p << ": estimate "
-                                               << r.p << " claimed reliable";
+                EXPECT_TRUE(ok || !r.reliable) << "strip level " << level << ", kind " << kind << ", seed " << seed
+                                               << ", p " << p << ": estimate " << r.p << " claimed reliable";
                 expectNoBorderLine(r, photo.size(), 4);
             }
-    std::printf("%d of %d right to 0.05, %d of the others flagged\n", right, total, flagged);
-    EXPECT_GE(right, total * 3 / 4);
+    std::printf("strip level %d: %d of %d right to 0.05, %d of the others flagged\n", level, right, total, flagged);
+    EXPECT_GE(right, total * 3 / 4) << "strip level " << level;
+    }
 }
 
 TEST(FrameEdges, LetterboxBarsAreNotLines)
@@ -186,6 +191,33 @@ TEST(FrameEdges, AFlatGreyBandIsScene)
     EXPECT_EQ(cv::ld::detail::dropFrameEdges(img, pts, ori, 2.0, 2.0), 1);
     ASSERT_EQ(pts.size(), 1u);
     EXPECT_EQ(pts[0], Point2f(10, 100));
+}
+
+TEST(FrameEdges, AGreyStripIsFrameOnlyWhereItEndsOnAStepAlongTheWholeSide)
+{
+    // Below row 2, texture whose grey levels are far from the strip's; edge points at the top
+    // border (parallel to it) and in the middle.
+    Mat img(240, 320, CV_8U);
+    randu(img, Scalar(150), Scalar(256));
+    std::vector<Point2f> pts = { Point2f(10, 2), Point2f(10, 100) };
+    std::vector<float> ori = { (float)(CV_PI / 2), (float)(CV_PI / 2) };
+    img.rowRange(0, 2).setTo(Scalar(40)); // a dark grey strip two rows wide
+    {
+        std::vector<Point2f> p = pts;
+        std::vector<float> o = ori;
+        EXPECT_EQ(cv::ld::detail::dropFrameEdges(img, p, o, 2.0, 2.0), 1);
+        ASSERT_EQ(p.size(), 1u);
+        EXPECT_EQ(p[0], Point2f(10, 100));
+    }
+    /* A flat band of sky at the same grey level, 20 rows deep, that ends where a building begins
+    on a third of the row: the scene, not the frame. */
+    img.rowRange(0, 20).setTo(Scalar(40));
+    img.rowRange(20, 240).colRange(107, 320).setTo(Scalar(40));
+    {
+        std::vector<Point2f> p = pts;
+        std::vector<float> o = ori;
+        EXPECT_EQ(cv::ld::detail::dropFrameEdges(img, p, o, 2.0, 2.0), 0);
+    }
 }
 
 } // namespace
