@@ -28,6 +28,13 @@ whole side: most of that row is still the band, within its noise. The share leav
 content that happens to have the strip's level next to it. */
 const double kStepShare = 0.9;
 const double kStepNoise = 4.0;
+/** A thin strip whose rows are not flat is found by its edge (dropFrameEdges): edge points parallel
+to the border, at one distance from it (within kFrameEdgeSpread px of the most frequent one, the
+sub-pixel edge's own scatter), over more than half of the side. Measured: the strip's side 0.80 to
+0.86 of its pieces (a one-pixel row at 16 through JPEG), every side of the 17 evaluation sets' and
+scikit-image's photos 0.30 or less (texture and lines near the border lie at every distance). */
+const double kFrameEdgeShare = 0.5;
+const double kFrameEdgeSpread = 1.0;
 
 //! Grey levels of row @p y (or column when @p column) of @p image, as double in [0, range].
 std::vector<double> greyLine(const Mat& image, int index, bool column)
@@ -109,10 +116,8 @@ int dropFrameEdges(InputArray imageIn, std::vector<Point2f>& points, std::vector
     }
     // Top, bottom, left, right: the strip's width, and the reach of its edge into the image: the
     // Gaussian of stage 1 spreads a step over about 3 sigma, and the edge lies at the strip's end.
-    const int top = stripWidth(image, false, false, range), bottom = stripWidth(image, false, true, range);
-    const int left = stripWidth(image, true, false, range), right = stripWidth(image, true, true, range);
-    if (top + bottom + left + right == 0)
-        return 0;
+    int top = stripWidth(image, false, false, range), bottom = stripWidth(image, false, true, range);
+    int left = stripWidth(image, true, false, range), right = stripWidth(image, true, true, range);
     const double reach = 3.0 * sigma + 1.0;
     const double tol = maxAngleDeg * CV_PI / 180.0;
     // An edge parallel to a horizontal border has its gradient vertical (orientation +-pi/2).
@@ -121,6 +126,47 @@ int dropFrameEdges(InputArray imageIn, std::vector<Point2f>& points, std::vector
         return a <= tol;
     };
     const int w = image.cols, h = image.rows;
+    /* A strip a pixel or two wide whose rows are not flat: JPEG codes a dark row in the 8x8 blocks
+    it shares with the picture, which ring into it, so no row is flat while its edge is intact. The
+    edge itself shows it: parallel to the border, at one distance within stage 1's reach of it,
+    along more than half of the side (kFrameEdgeShare, in pieces of the reach). No scene line does
+    that where the lens bends lines: the distortion moves a line near the border by many pixels
+    between the side's middle and its ends. Where it does not (a lens without distortion), the line
+    dropped is one along the border, and the others still say p = 0. Such a side is taken as a strip
+    one pixel wide. */
+    auto edgeAlongSide = [&](int side) {
+        const bool horizontal = side < 2;
+        const double length = horizontal ? w : h;
+        // the distances from the border of the parallel points within the reach, in half pixels
+        const int bins = (int)std::ceil(2 * reach) + 1;
+        std::vector<int> atDistance(bins, 0);
+        std::vector<std::pair<double, double>> near; // (distance, position along the side)
+        for (size_t i = 0; i < points.size(); ++i)
+        {
+            const Point2f q = points[i];
+            const double d = side == 0 ? q.y : side == 1 ? h - 1 - q.y : side == 2 ? q.x : w - 1 - q.x;
+            if (d < 0 || d > reach || !parallel(orientations[i], horizontal))
+                continue;
+            near.emplace_back(d, horizontal ? q.x : q.y);
+            ++atDistance[std::min(bins - 1, (int)(2 * d))];
+        }
+        if (near.empty())
+            return false;
+        const double mode = 0.5 * (double)(std::max_element(atDistance.begin(), atDistance.end()) - atDistance.begin()) + 0.25;
+        const int pieces = std::max(1, (int)std::ceil(length / reach));
+        std::vector<char> met(pieces, 0);
+        for (const auto& n : near)
+            if (std::abs(n.first - mode) <= kFrameEdgeSpread)
+                met[std::min(std::max((int)(n.second / reach), 0), pieces - 1)] = 1;
+        const double share = (double)std::count(met.begin(), met.end(), 1) / pieces;
+        return share >= kFrameEdgeShare;
+    };
+    int* widths[4] = { &top, &bottom, &left, &right };
+    for (int side = 0; side < 4; ++side)
+        if (*widths[side] == 0 && edgeAlongSide(side))
+            *widths[side] = 1;
+    if (top + bottom + left + right == 0)
+        return 0;
     size_t kept = 0;
     for (size_t i = 0; i < points.size(); ++i)
     {

@@ -45,10 +45,19 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
     lines of the picture, straight at p = 0 only; left in, they pulled 19 of these 36 scenes to
     p = 0 and claimed to be reliable (measured with dropFrameEdges disabled). Now every estimate is
     right to 0.05 or flagged unreliable, whether the strip is black, video black (16 of 255: a video
-    frame decoded without expanding its range) or a sensor's dark grey (40): the two grey strips
-    pulled 22 and 23 of the 36 scenes to a wrong p claimed reliable before the step rule. */
-    for (int level : { 0, 16, 40 })
+    frame decoded without expanding its range) or a sensor's dark grey (40), and one pixel wide
+    through JPEG, which rings into it: the two grey strips pulled 22 and 23 of the 36 scenes to a
+    wrong p claimed reliable before the step rule, the JPEG one at 16 21 of them before the rule of
+    the frame edge along the side. */
+    struct Strip
     {
+        int level, width;
+        bool jpeg; // the photo through JPEG (quality 85), which rings into a one-pixel row
+    };
+    for (const Strip strip : { Strip{ 0, 2, false }, Strip{ 16, 2, false }, Strip{ 40, 2, false },
+                               Strip{ 0, 1, true }, Strip{ 16, 1, true } })
+    {
+    const int level = strip.level;
     int right = 0, flagged = 0, total = 0;
     for (int kind : { SCENE_FACADE, SCENE_CHECKERBOARD, SCENE_SEGMENTS })
         for (int seed = 1; seed <= 6; ++seed)
@@ -70,8 +79,14 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
                 Mat f, photo;
                 img.convertTo(f, CV_32F);
                 Mat(f.mul(mask) + 128.0 * (1.0 - mask)).convertTo(photo, CV_8U);
-                photo.rowRange(0, 2).setTo(Scalar::all(level));
-                photo.colRange(0, 2).setTo(Scalar::all(level));
+                photo.rowRange(0, strip.width).setTo(Scalar::all(level));
+                photo.colRange(0, strip.width).setTo(Scalar::all(level));
+                if (strip.jpeg)
+                {
+                    std::vector<uchar> bytes;
+                    ASSERT_TRUE(imencode(".jpg", photo, bytes, { IMWRITE_JPEG_QUALITY, 85 }));
+                    photo = imdecode(bytes, IMREAD_UNCHANGED);
+                }
                 EstimationReport r;
                 try
                 {
@@ -86,12 +101,14 @@ TEST(FrameEdges, AOnePixelDarkBorderIsNotALine)
                 const bool ok = std::abs(r.p - p) <= 0.05;
                 right += ok;
                 flagged += !ok && !r.reliable;
-                EXPECT_TRUE(ok || !r.reliable) << "strip level " << level << ", kind " << kind << ", seed " << seed
-                                               << ", p " << p << ": estimate " << r.p << " claimed reliable";
+                EXPECT_TRUE(ok || !r.reliable) << "strip level " << level << (strip.jpeg ? " (JPEG)" : "") << ", kind "
+                                               << kind << ", seed " << seed << ", p " << p << ": estimate " << r.p
+                                               << " claimed reliable";
                 expectNoBorderLine(r, photo.size(), 4);
             }
-    std::printf("strip level %d: %d of %d right to 0.05, %d of the others flagged\n", level, right, total, flagged);
-    EXPECT_GE(right, total * 3 / 4) << "strip level " << level;
+    std::printf("strip level %d, %d px%s: %d of %d right to 0.05, %d of the others flagged\n", level, strip.width,
+                strip.jpeg ? ", JPEG" : "", right, total, flagged);
+    EXPECT_GE(right, total * 3 / 4) << "strip level " << level << (strip.jpeg ? " (JPEG)" : "");
     }
 }
 
