@@ -9,6 +9,7 @@
 #include "relens.hpp"
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cstdlib>
@@ -263,6 +264,57 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
             EXPECT_EQ(jr.joint.fittedModel, (int)ld::MODEL_K1K2_CENTER) << name;
         }
         EXPECT_GT(jr.joint.pStd, 0.0);
+    }
+}
+
+/* The same lenses in small photos: every photo at half size (INTER_AREA), the truth's camera matrix
+scaled with it (pixel centres at integers: c' = (c + 0.5) / 2 - 0.5). A small image's score curve
+is flatter than its lines, and its peak can lie far from where they are straightest (fisheye640's
+11-00-57 at 320x320: peak 2.0, its lines 3.9); stage 3 then starts again from there
+(detail::restartFrom) instead of saying "no lines found" on a photo of a chessboard. */
+TEST(RealLenses, HalfSizePhotosHaveLines)
+{
+    for (const char* name : { "fisheye640", "gopro_hero3" })
+    {
+        const std::string dir = setFolder(name);
+        if (dir.empty())
+        {
+            GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << name << ": real-lens accuracy skipped";
+        }
+        TruthSet half = TruthSet::load(dir);
+        half.imageSize = Size(half.imageSize.width / 2, half.imageSize.height / 2);
+        half.K(0, 0) /= 2;
+        half.K(1, 1) /= 2;
+        half.K(0, 2) = (half.K(0, 2) + 0.5) / 2 - 0.5;
+        half.K(1, 2) = (half.K(1, 2) + 0.5) / 2 - 0.5;
+        const double floor = divisionFloor(half).error.rmsPx;
+        std::vector<double> errors;
+        for (const Photo& p : half.photos)
+        {
+            if (!p.used)
+                continue;
+            Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED), small;
+            ASSERT_FALSE(img.empty()) << p.file;
+            resize(img, small, half.imageSize, 0, 0, INTER_AREA);
+            ld::EstimationReport r;
+            try
+            {
+                errors.push_back(wholeImageError(half, ld::estimateDivisionModel(small, ld::EstimationParams(), &r)).rmsPx);
+            }
+            catch (const cv::Exception& e)
+            {
+                ADD_FAILURE() << name << " " << p.file << " at half size: " << e.err;
+            }
+        }
+        ASSERT_FALSE(errors.empty());
+        std::printf("%s at half size: %zu photos, median %.2f px, worst %.2f px, floor %.2f\n", name, errors.size(),
+                    median(errors), *std::max_element(errors.begin(), errors.end()), floor);
+        // the fisheye's worst photo within the 3 floors + 1 px, as at full size (the action
+        // camera's 3D_L0499 and 3D_L0503 are not, at 5.3 and 6.7 px: doc/accuracy.md)
+        if (std::string(name) == "fisheye640")
+        {
+            EXPECT_LE(*std::max_element(errors.begin(), errors.end()), 3 * floor + 1.0);
+        }
     }
 }
 

@@ -103,24 +103,46 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             a.stage3Params.model = MODEL_K1K2_CENTER;
         // Stage 3 (refinement_pipeline.cpp): the estimate of one image is the joint estimate of it.
         ts = detail::nowMs();
-        auto stage3 = [&](std::vector<DetectedLine> ls, double p, bool searchFurther) {
+        auto stage3 = [&](std::vector<DetectedLine> ls, double p, bool searchFurther, bool restart) {
             std::vector<detail::ImageLines> images(1);
             images[0].edges = &edges;
             images[0].lines = std::move(ls);
             const Vec2d searched(a.hough.pValues.front(), a.hough.pValues.back());
             detail::Stage3Outcome o =
-                detail::refineStage3(images, p, size, searched, a.stage3Params, searchRadius, searchFurther);
+                detail::refineStage3(images, p, size, searched, a.stage3Params, searchRadius, searchFurther, restart);
             o.imageCircleRadius = circle;
             return std::make_pair(std::move(o), std::move(images[0].lines));
         };
-        auto outcome = stage3(std::move(lines), a.hough.p0, true);
+        // Stage 3 from another start, with the Hough lines of that value of p (no search beyond the
+        // range, no restart: its lines are final).
+        auto runFrom = [&](double start) {
+            std::vector<HoughLine> atStart;
+            detail::scoreAtP(houghInput, start, params, atStart);
+            std::vector<DetectedLine> ls = detail::associate(
+                edges, DivisionModel::fromPWithCenter(start, center, houghInput.rMax), atStart, params);
+            if (ls.empty())
+                detail::throwNoLinesFound("no line at this start");
+            return stage3(std::move(ls), start, false, false);
+        };
+        auto outcome = stage3(std::move(lines), a.hough.p0, true, true);
         while (std::isfinite(outcome.first.searchFurtherTo))
         {   // the lines want a p beyond the searched range: search up to there, and start again, until
             // the range reaches its top (each pass grows it; if the best p0 stays, the same lines run
             // away again: "no lines found")
             detail::extendSearchTo(a.hough, houghInput, params, outcome.first.searchFurtherTo);
             searchedToTheTop = detail::searchedToTheTop(a.hough.pValues, params);
-            outcome = stage3(associateAtP0(), a.hough.p0, !searchedToTheTop);
+            outcome = stage3(associateAtP0(), a.hough.p0, !searchedToTheTop, true);
+        }
+        if (std::isfinite(outcome.first.ranAwayTo))
+        {   // the lines of the peak ran away inside the range: once more from where they went
+            const double start =
+                detail::restartFrom(a.hough.pValues, a.hough.scores, a.hough.p0, outcome.first.ranAwayTo);
+            if (!std::isfinite(start))
+                CV_Error(Error::StsObjectNotFound, outcome.first.runawayMessage);
+            const String note = detail::restartNote(a.hough.p0, outcome.first.ranAwayTo, start);
+            outcome = runFrom(start);
+            outcome.first.warnings.push_back(note);
+            a.hough.p0 = start;
         }
         // A flat score curve: stage 3 from its other peaks too, and the lines choose (flatCurveStarts).
         const std::vector<double> others =
@@ -133,13 +155,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
             runs.push_back(std::move(outcome.first));
             runLines.push_back(std::move(outcome.second));
             const size_t chosen = detail::runFromFlatCurveStarts(runs, ran, others, [&](double start) {
-                std::vector<HoughLine> atStart;
-                detail::scoreAtP(houghInput, start, params, atStart);
-                std::vector<DetectedLine> ls = detail::associate(
-                    edges, DivisionModel::fromPWithCenter(start, center, houghInput.rMax), atStart, params);
-                if (ls.empty())
-                    detail::throwNoLinesFound("no line at this start");
-                auto run = stage3(std::move(ls), start, false);
+                auto run = runFrom(start);
                 runLines.push_back(std::move(run.second));
                 return std::move(run.first);
             });

@@ -278,7 +278,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             stage3Params.model = MODEL_K1K2_CENTER;
         searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
         detail::Stage3Outcome out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                                         stage3Params, searchRadius, !searchedToTheTop);
+                                                         stage3Params, searchRadius, !searchedToTheTop, true);
         while (std::isfinite(out.searchFurtherTo))
         {   // the lines want a p beyond the searched range: search up to there, and start again, as
             // estimateDivisionModel does (detail::extendSearchTo), until the range reaches its top
@@ -290,7 +290,20 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             searchedToTheTop = detail::searchedToTheTop(joint.pValues, params);
             associateAtP0();
             out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()),
-                                       stage3Params, searchRadius, !searchedToTheTop);
+                                       stage3Params, searchRadius, !searchedToTheTop, true);
+        }
+        if (std::isfinite(out.ranAwayTo))
+        {   // the lines of the peak ran away inside the range: once more from where they went, as
+            // estimateDivisionModel does (detail::restartFrom)
+            const double start = detail::restartFrom(joint.pValues, joint.houghScores, p0, out.ranAwayTo);
+            if (!std::isfinite(start))
+                CV_Error(Error::StsObjectNotFound, out.runawayMessage);
+            const String note = detail::restartNote(p0, out.ranAwayTo, start);
+            p0 = joint.p0 = start;
+            associateAtP0();
+            out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), stage3Params,
+                                       searchRadius, false);
+            out.warnings.push_back(note);
         }
         // A flat score curve: stage 3 from its other peaks too, and the lines choose, as for one
         // image (detail::flatCurveStarts).

@@ -681,8 +681,27 @@ void refuseWithoutCeres(const EstimationParams& params)
                  "or use refine = newton with model = k1");
 }
 
+double restartFrom(const std::vector<double>& grid, const std::vector<double>& scores, double p0, double ranAwayTo)
+{
+    double best = std::numeric_limits<double>::quiet_NaN();
+    const size_t n = std::min(grid.size(), scores.size());
+    for (size_t i = 0; i < n; ++i)
+        if (std::isfinite(scores[i]) && (!std::isfinite(best) || std::abs(grid[i] - ranAwayTo) < std::abs(best - ranAwayTo)))
+            best = grid[i];
+    return std::isfinite(best) && std::abs(best - p0) > 1e-9 ? best : std::numeric_limits<double>::quiet_NaN();
+}
+
+String restartNote(double p0, double ranAwayTo, double start)
+{
+    return format("the lines of the Hough peak p0 = %.2f wanted p = %.3f, farther from it than a peak's own lines move, "
+                  "so the peak is not theirs: stage 3 started again from p0 = %.2f, the scored value nearest to it, "
+                  "and its lines stayed there",
+                  p0, ranAwayTo, start);
+}
+
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius, bool searchFurther)
+                           const EstimationParams& params, double searchRadius, bool searchFurther,
+                           bool restartOnRunaway)
 {
     Stage3Outcome out;
     out.imageSize = size;
@@ -813,11 +832,22 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                                  ? format("past p = %.0f, beyond any lens ld searches for", top)
                                  : format("%.3f away, farther than the %.2f it moves when the Hough peak is the lines' own",
                                           std::abs(refined.p - p0), maxShift);
-        CV_Error_(Error::StsObjectNotFound,
-                  ("no lines found: the %zu line%s found do%s not agree with the Hough peak (the refinement went from "
-                   "the Hough estimate p0 = %.2f to p = %.3f, %s): they are not straight lines under one distortion, "
-                   "or too few to tell",
-                   lines, lines == 1 ? "" : "s", lines == 1 ? "es" : "", p0, refined.p, where.c_str()));
+        const String message = format(
+            "no lines found: the %zu line%s found do%s not agree with the Hough peak (the refinement went from the "
+            "Hough estimate p0 = %.2f to p = %.3f, %s): they are not straight lines under one distortion, or too few "
+            "to tell",
+            lines, lines == 1 ? "" : "s", lines == 1 ? "es" : "", p0, refined.p, where.c_str());
+        /* Inside the searched range the lines may be right and the peak wrong: a small image's score
+        curve is flatter than its lines (half of building.png, 536x356: peak 1.1, its lines 2.45, the
+        whole photo 2.65). The caller starts once more from the scored value nearest to where they
+        went, with that value's own lines; if those run away too, they are not lines. */
+        if (restartOnRunaway && refined.p >= pSearched[0] && refined.p <= pSearched[1])
+        {
+            out.ranAwayTo = refined.p;
+            out.runawayMessage = message;
+            return out;
+        }
+        CV_Error(Error::StsObjectNotFound, message);
     }
 
     /* The second term, where the caller allows it: for a strong barrel lens (kStrongBarrelKappa)

@@ -114,6 +114,10 @@ struct Stage3Outcome
     //! with searchFurther: the p beyond the searched range the refinement went to (NaN: it did not);
     //! the rest of the outcome is then unset
     double searchFurtherTo = std::numeric_limits<double>::quiet_NaN();
+    //! with restartOnRunaway: the p inside the searched range the refinement ran away to (NaN: it
+    //! did not), and the "no lines found" message it would have thrown; the rest is then unset
+    double ranAwayTo = std::numeric_limits<double>::quiet_NaN();
+    String runawayMessage;
     std::vector<String> warnings;
 };
 
@@ -135,9 +139,20 @@ images or more and in one image when its held-out lines want it significantly
 Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
 past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
-"no lines found": the caller searches up to there and calls again. */
+"no lines found": the caller searches up to there and calls again. With @p restartOnRunaway, a
+refinement that runs away inside the range returns at once with ranAwayTo set: the caller starts
+again from the scored p nearest to it (restartFrom), once. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
-                           const EstimationParams& params, double searchRadius = 0, bool searchFurther = false);
+                           const EstimationParams& params, double searchRadius = 0, bool searchFurther = false,
+                           bool restartOnRunaway = false);
+
+/** Where stage 3 starts again after its lines ran away from the Hough peak p0 to @p ranAwayTo
+inside the searched range (refineStage3 says why): the scored value of @p grid nearest to it, or NaN
+when that is p0 itself (the caller then says "no lines found"). */
+double restartFrom(const std::vector<double>& grid, const std::vector<double>& scores, double p0, double ranAwayTo);
+
+//! The note an estimate restarted after a runaway carries.
+String restartNote(double p0, double ranAwayTo, double start);
 
 /** Fills @p report from stage 3's outcome: the model's fields (p, k1, E, lines' counts, which
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).
