@@ -152,7 +152,8 @@ int dropFrameEdges(InputArray imageIn, std::vector<Point2f>& points, std::vector
         }
         if (near.empty())
             return false;
-        const double mode = 0.5 * (double)(std::max_element(atDistance.begin(), atDistance.end()) - atDistance.begin()) + 0.25;
+        const auto most = std::max_element(atDistance.begin(), atDistance.end());
+        const double mode = 0.5 * (double)(most - atDistance.begin()) + 0.25; // the bin's middle
         const int pieces = std::max(1, (int)std::ceil(length / reach));
         std::vector<char> met(pieces, 0);
         for (const auto& n : near)
