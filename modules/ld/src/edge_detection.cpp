@@ -7,6 +7,52 @@ namespace ld {
 
 namespace detail {
 
+Mat pictureLevels(InputArray image)
+{
+    const Mat src = image.getMat();
+    if (src.depth() != CV_32F || src.empty() || src.dims != 2)
+        return src;  // not a float image, or one stage 1 refuses with its own message
+    /* A float image is often an 8- or 16-bit picture converted (x / 255 or x / 65535 into
+    OpenCV's [0, 1], or the whole numbers themselves, as numpy's astype gives). Read as float its
+    grey levels differ from the integer picture's in the last bits (cvtColor rounds a 16-bit sum,
+    not a float one), and those bits move a few of 20000 edge points across the percentile
+    thresholds and non-maximum suppression's ties: enough to change which of two nearly tied
+    Hough values is p0 (webcam960 left5: p = -0.006 as 8-bit, -0.104 as float). Such an image is
+    read as the 16-bit picture it holds, so that it gives the integer picture's answer bit for bit.
+    The test is exact enough that no other image passes it: k / 255 and k / 65535 in float lie
+    within 0.004 of a step of 1 / 65535 (float's 24 bits), while a value that is not a picture's
+    level lies within 0.01 of one with probability 0.02, and every value must. */
+    const Mat values = src.reshape(1);  // a view: rows stay, so a view into a larger image is fine
+    const int n = values.cols;
+    auto levels = [&](double gain, double top) {
+        for (int y = 0; y < values.rows; ++y)
+        {
+            const float* v = values.ptr<float>(y);
+            for (int i = 0; i < n; ++i)
+            {
+                const double x = (double)v[i] * gain;
+                if (!(x >= 0.0 && x <= top && std::abs(x - std::nearbyint(x)) <= 0.01))
+                    return false;
+            }
+        }
+        return true;
+    };
+    double gain = 0;
+    if (levels(65535.0, 65535.0))
+        gain = 65535.0;  // [0, 1] in steps of a 16-bit (or an 8-bit: k / 255 = 257 k / 65535) level
+    else if (levels(1.0, 65535.0))
+    {   // whole numbers: an 8-bit picture when none exceeds 255 (widened as stage 1 widens 8 bits)
+        double hi = 0;
+        minMaxLoc(values, nullptr, &hi);
+        gain = hi <= 255.0 ? 257.0 : 1.0;
+    }
+    if (gain == 0)
+        return src;
+    Mat picture;
+    src.convertTo(picture, CV_16U, gain);  // saturate_cast rounds to the nearest level
+    return picture;
+}
+
 namespace {
 
 /** The single-channel image of an image ld accepts (a view of it when it is gray, else its
@@ -22,13 +68,18 @@ Mat toGray(InputArray image, const char* argName, double& scale)
     const int cn = src.channels();
     if (cn != 1 && cn != 3 && cn != 4)
         CV_Error_(Error::StsUnsupportedFormat, ("%s has %d channels; ld takes 1 (gray), 3 (BGR) or 4 (BGRA)", argName, cn));
-    const int depth = src.depth();
+    int depth = src.depth();
     if (depth != CV_8U && depth != CV_16U && depth != CV_32F)
         CV_Error_(Error::StsUnsupportedFormat, ("%s has depth %s; ld takes CV_8U, CV_16U or CV_32F", argName,
                                                 depthToString(depth)));
     checkImageSize(src.size(), argName);
     if (depth == CV_32F && !checkRange(src, true))
         CV_Error_(Error::StsBadArg, ("%s contains NaN or infinite values", argName));
+    if (depth == CV_32F)
+    {   // an 8- or 16-bit picture stored as float is read as that picture
+        src = pictureLevels(src);
+        depth = src.depth();
+    }
     Mat gray;
     gray.allocator = largeBufferAllocator();
     /* Colour to grey without rounding to 8 bits: an 8-bit colour image is widened to 16 bits
@@ -64,7 +115,10 @@ Mat toGray(InputArray image, const char* argName, double& scale)
     }
     else
         gray = src;
-    scale = 1.0;
+    // 8-bit grey is read as the 16-bit picture x * 257 (exact in float), as 8-bit colour is: the
+    // float arithmetic of the filters then sees the same values for both (fisheye640's 10-59-57
+    // in grey gave p = 6.136 as 8 bits, 6.128 as the same picture in 16 bits).
+    scale = gray.depth() == CV_8U ? 257.0 : 1.0;
     if (depth == CV_32F)
     {
         // Percentile thresholds and orientations do not depend on the scale of the grey levels,

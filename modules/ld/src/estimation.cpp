@@ -27,9 +27,11 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     std::vector<Point2f> points;
     std::vector<float> orientations;
     double t = detail::nowMs();
-    detectOrientedEdges(image, points, orientations, params.cannySigma, params.cannyLow, params.cannyHigh, noArray(),
+    // An 8- or 16-bit picture stored as float is read as that picture, here and by the frame tests.
+    const Mat picture = detail::pictureLevels(image);
+    detectOrientedEdges(picture, points, orientations, params.cannySigma, params.cannyLow, params.cannyHigh, noArray(),
                         params.subpixelEdges);
-    detail::dropFrameEdges(image, points, orientations, params.cannySigma, params.maxAngle);
+    detail::dropFrameEdges(picture, points, orientations, params.cannySigma, params.maxAngle);
     const Size size = image.size();
     report.imageSize = size;
     const Point2d center = imageCenter(size);
@@ -37,7 +39,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     // A circular fisheye: the picture ends on its image circle. The estimate keeps the edge points
     // of the disc of kImageCircleDisc of it and measures p about the disc's radius, where the lens
     // has a p even when its singular circle lies inside the frame (frame_edges.cpp says why).
-    const double circle = detail::imageCircleRadius(image, params.cannySigma);
+    const double circle = detail::imageCircleRadius(picture, params.cannySigma);
     report.imageCircleRadius = circle;
     report.timings.edges = detail::nowMs() - t;
     if (points.empty())

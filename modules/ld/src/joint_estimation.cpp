@@ -82,18 +82,20 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         r.imageSize = size;
         r.rMax = rMax;
         double t = detail::nowMs();
+        // An 8- or 16-bit picture stored as float is read as that picture (estimation.cpp).
+        const Mat picture = detail::pictureLevels(images[i]);
         try
         {
-            detectOrientedEdges(images[i], data[i].points, data[i].orientations, params.cannySigma, params.cannyLow,
+            detectOrientedEdges(picture, data[i].points, data[i].orientations, params.cannySigma, params.cannyLow,
                                 params.cannyHigh, noArray(), params.subpixelEdges);
-            detail::dropFrameEdges(images[i], data[i].points, data[i].orientations, params.cannySigma,
+            detail::dropFrameEdges(picture, data[i].points, data[i].orientations, params.cannySigma,
                                    params.maxAngle);
         }
         catch (const cv::Exception& e)
         {
             CV_Error_(e.code, ("image %d of the joint estimate: %s", (int)i, e.err.c_str()));
         }
-        data[i].imageCircle = detail::imageCircleRadius(images[i], params.cannySigma);
+        data[i].imageCircle = detail::imageCircleRadius(picture, params.cannySigma);
         r.timings.edges = detail::nowMs() - t;
     }
     /* A circular fisheye (estimation.cpp): the photos of one camera share its image circle, so the

@@ -53,6 +53,13 @@ void keepDisc(std::vector<Point2f>& points, std::vector<float>& orientations, Po
 it keeps and whose radius stands for r_max in p (frame_edges.cpp says why 0.8). */
 const double kImageCircleDisc = 0.8;
 
+/** The image as stage 1 reads its grey levels: 8- and 16-bit images as they are; a float image
+holding an 8- or 16-bit picture's levels (steps of 1/65535 in [0, 1], which k/255 also is, or
+whole numbers up to 65535) as that 16-bit picture (x 257 for whole numbers up to 255), so that
+the same picture gives the same answer bit for bit whatever its depth; any other float image as it
+is (edge_detection.cpp). */
+Mat pictureLevels(InputArray image);
+
 //! Validates the parameters and the image size the Hough stage works on.
 void checkImageSize(Size imageSize, const char* argName);
 

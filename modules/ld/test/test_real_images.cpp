@@ -57,5 +57,39 @@ TEST(RealImages, BuildingInEveryLayout)
     EXPECT_NEAR(r.p, ref.p, 0.06);
 }
 
+TEST(RealImages, ThePictureInEveryDepthGivesOneAnswer)
+{
+    /* Photos whose answer as float differed from their 8-bit answer before float pictures were read
+    as their levels (pictureLevels): a few of 20000 edge points moved, and with them a near tie of
+    two Hough values (left5: p = -0.006 as 8-bit, -0.104 as float) or a flat curve's choice of start
+    (left15: -0.022 and 0.459). The same picture in any depth and scale now gives the same answer,
+    bit for bit; so does its grey version in 8 and 16 bits and float. */
+    for (const char* name : { "realgt/webcam960/left5.jpg", "realgt/webcam960/left15.jpg" })
+    {
+        const Mat bgr = loadTestImage(name, IMREAD_COLOR);
+        if (bgr.empty())
+            GTEST_SKIP() << "LD_TEST_DATA is not set or has no " << name << ": skipped";
+        Mat grey;
+        cvtColor(bgr, grey, COLOR_BGR2GRAY);
+        for (const Mat& picture : { bgr, grey })
+        {
+            EstimationReport ref;
+            estimateDivisionModel(picture, EstimationParams(), &ref);
+            Mat deep, unit, whole, unit16;
+            picture.convertTo(deep, CV_16U, 257.0);
+            picture.convertTo(unit, CV_32F, 1.0 / 255.0);
+            picture.convertTo(whole, CV_32F);           // numpy's astype(float32)
+            deep.convertTo(unit16, CV_32F, 1.0 / 65535.0);
+            for (const Mat& img : { deep, unit, whole, unit16 })
+            {
+                EstimationReport r;
+                estimateDivisionModel(img, EstimationParams(), &r);
+                EXPECT_EQ(r.p, ref.p) << name << " " << typeToString(picture.type()) << " as " << typeToString(img.type());
+                EXPECT_EQ(r.numPoints, ref.numPoints) << name << " as " << typeToString(img.type());
+            }
+        }
+    }
+}
+
 } // namespace
 } // namespace opencv_test

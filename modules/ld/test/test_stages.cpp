@@ -137,6 +137,55 @@ TEST(Edges, ColourIsConvertedToGreyAsOneImage)
         }
 }
 
+TEST(Edges, AFloatImageOfAnIntegerPictureIsReadAsThatPicture)
+{
+    // Float images holding an 8- or 16-bit picture's levels give that picture's edges, point for
+    // point; a float image with other values is read as float.
+    RNG rng(5);
+    Mat noise(120, 160, CV_32FC3);
+    rng.fill(noise, RNG::UNIFORM, 0.0, 40.0);
+    std::vector<Mat> planes{ renderStepEdge(Size(160, 120), 0.3), renderStepEdge(Size(160, 120), 1.1),
+                             renderStepEdge(Size(160, 120), 2.0) };
+    Mat base, bgr8, grey8;
+    merge(planes, base);
+    base = 0.7 * base + noise;
+    base.convertTo(bgr8, CV_8U);
+    cvtColor(bgr8, grey8, COLOR_BGR2GRAY);
+    for (const Mat& picture : { bgr8, grey8 })
+    {
+        std::vector<Point2f> ref, pts;
+        std::vector<float> refOri, ori;
+        detectOrientedEdges(picture, ref, refOri);
+        ASSERT_GT(ref.size(), 50u);
+        Mat deep, unit, whole;
+        picture.convertTo(deep, CV_16U, 257.0);
+        picture.convertTo(unit, CV_32F, 1.0 / 255.0);
+        picture.convertTo(whole, CV_32F);
+        for (const Mat& img : { deep, unit, whole })
+        {
+            if (img.depth() == CV_32F)
+            {
+                EXPECT_EQ(cv::ld::detail::pictureLevels(img).depth(), CV_16U);
+            }
+            detectOrientedEdges(img, pts, ori);
+            ASSERT_EQ(pts.size(), ref.size()) << typeToString(img.type());
+            EXPECT_EQ(0, std::memcmp(pts.data(), ref.data(), pts.size() * sizeof(Point2f))) << typeToString(img.type());
+            EXPECT_EQ(0, std::memcmp(ori.data(), refOri.data(), ori.size() * sizeof(float))) << typeToString(img.type());
+        }
+    }
+    // Off the levels (one value half a step off), negative, or beyond 65535: read as float.
+    Mat unit;
+    bgr8.convertTo(unit, CV_32F, 1.0 / 255.0);
+    Mat off = unit.clone();
+    off.at<Vec3f>(7, 9)[1] += 0.5f / 65535.f;
+    Mat negative = unit.clone();
+    negative.at<Vec3f>(0, 0)[0] = -1.f / 255.f;
+    Mat huge;
+    bgr8.convertTo(huge, CV_32F, 1000.0);
+    for (const Mat& img : { off, negative, huge })
+        EXPECT_EQ(cv::ld::detail::pictureLevels(img).depth(), CV_32F);
+}
+
 //! Straight lines of the corrected plane sampled as distorted edge points with orientations.
 struct DistortedLines
 {
