@@ -186,6 +186,23 @@ TEST(RealLenses, AFlatScoreCurveIsDecidedByTheLines)
     EXPECT_LE(wholeImageError(truth, m).rmsPx, 2 * floor);
 }
 
+/* 11-11-47 of the full-frame fisheye: its score curve flattens into a plateau from p = 2.4 to the
+default range's top (4053 at 2.7, 4044 at 3.0), so the best value lay inside the range and the
+search stopped there; its lines settled at p = 2.70, 1.61 px from the truth (floor 0.76). A
+plateau that reaches the top is searched one stretch further (detail::plateauChunkAbove). */
+TEST(RealLenses, AScorePlateauThatReachesTheRangesTopIsSearchedFurther)
+{
+    LD_REALGT_SET(dir, "fisheye640");
+    const TruthSet truth = TruthSet::load(dir);
+    const double floor = divisionFloor(truth).error.rmsPx;
+    const Mat img = imread(dir + "/04E6768321D0_07-27-2015_11-11-47.jpg", IMREAD_UNCHANGED);
+    ASSERT_FALSE(img.empty());
+    ld::EstimationReport r;
+    const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
+    EXPECT_GT(r.pValues.back(), 3.05); // the range grew past the default top
+    EXPECT_LE(wholeImageError(truth, m).rmsPx, std::max(2 * floor, floor + 0.5));
+}
+
 TEST(RealLenses, NullControlIsNotMadeWorse)
 {
     LD_REALGT_SET(dir, "webcam960");

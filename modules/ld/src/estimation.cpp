@@ -66,12 +66,22 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         double ts = detail::nowMs();
         const detail::HoughInput houghInput(pts, ori, size, searchRadius);
         a.hough = detail::houghDivisionLines(houghInput, params);
-        for (EstimationParams chunk; detail::nextSearchChunk(a.hough.pValues, a.hough.p0, params, chunk);)
+        auto searchOn = [&]() {
+            for (EstimationParams chunk; detail::nextSearchChunk(a.hough.pValues, a.hough.p0, params, chunk);)
+            {
+                const double before = a.hough.p0;
+                detail::mergeSearchChunk(a.hough, detail::houghDivisionLines(houghInput, chunk));
+                if (a.hough.p0 == before)
+                    break;
+            }
+        };
+        searchOn();
+        // A plateau that reaches the range's top: one stretch more (detail::plateauChunkAbove).
+        EstimationParams plateauChunk;
+        if (detail::plateauChunkAbove(a.hough.pValues, a.hough.scores, a.hough.p0, params, plateauChunk))
         {
-            const double before = a.hough.p0;
-            detail::mergeSearchChunk(a.hough, detail::houghDivisionLines(houghInput, chunk));
-            if (a.hough.p0 == before)
-                break;
+            detail::mergeSearchChunk(a.hough, detail::houghDivisionLines(houghInput, plateauChunk));
+            searchOn();
         }
         searchedToTheTop = detail::searchedToTheTop(a.hough.pValues, params);
         report.timings.hough += detail::nowMs() - ts;

@@ -176,6 +176,38 @@ bool nextSearchChunk(const std::vector<double>& grid, double best, const Estimat
     return chunk.pMax >= chunk.pMin - eps;
 }
 
+bool plateauChunkAbove(const std::vector<double>& grid, const std::vector<double>& scores, double best,
+                       const EstimationParams& params, EstimationParams& chunk)
+{
+    if (grid.empty() || scores.size() != grid.size() || best >= grid.back() - 1e-9)
+        return false;
+    double bestScore = -std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < grid.size(); ++i)
+        if (std::abs(grid[i] - best) < 1e-9 && std::isfinite(scores[i]))
+            bestScore = scores[i];
+    if (!std::isfinite(bestScore))
+        return false;
+    const double hi = grid.back();
+    // The range asked for (params.pMax) only: once the search has grown it (its best at the end),
+    // its top is where that rule put it, and a curve that still levels off far beyond is what
+    // an image of noise makes (above).
+    if (hi > params.pMax + 1e-9)
+        return false;
+    // A plateau, not a value that happens to be close: every value over the top kCoarseStep (the
+    // search's resolution of the curve's shape) is within kPlateau of the best. The coarse-to-fine
+    // search scores every neighbour of such a value, so a real plateau is scored to the top; an
+    // unscored value there was not on it.
+    for (size_t i = 0; i < grid.size(); ++i)
+        if (grid[i] >= hi - kCoarseStep - 1e-9 && !(scores[i] >= (1.0 - kPlateau) * bestScore))
+            return false;
+    if (hi >= kMaxSearchedP - 1e-9)
+        return false;
+    chunk = params;
+    chunk.pMin = hi + params.pStep;
+    chunk.pMax = std::min(hi + std::max(hi - grid.front(), 10 * params.pStep), kMaxSearchedP);
+    return chunk.pMax >= chunk.pMin - 1e-9;
+}
+
 bool searchChunkUpTo(const std::vector<double>& grid, double p, const EstimationParams& params,
                      EstimationParams& chunk)
 {

@@ -69,6 +69,23 @@ touches, on the same steps) and returns true, or returns false when the best p i
 range or the range has reached kMinSearchedP / kMaxSearchedP. */
 bool nextSearchChunk(const std::vector<double>& grid, double best, const EstimationParams& params,
                      EstimationParams& chunk);
+/** The stretch above the searched range (its own length, as nextSearchChunk's) when the curve is
+a plateau over the range's top 0.5 in p, every score there within kPlateau (2 %) of the best,
+though the best lies inside: the callers vote
+it once, then grow the range by nextSearchChunk again; false otherwise. Why: values within 2 % of
+the best are not told apart by the votes (the coarse-to-fine search scores every neighbour of such
+a value for that reason, hough_search.cpp), so a plateau that reaches the top does not show where
+the curve ends, and a full-frame fisheye's curve flattens into one from p of about 2.5 on
+(fisheye640's 11-11-47: 4053 at 2.7, 4044 at 3.0; searched on, 4217 at 5.3, and p = 4.62 for a
+lens of 4.2 where p = 2.70 stopped before: 1.61 -> 0.80 px). The curve of an image of noise rises
+slowly with p, and chasing values within 2 % of the best took the search to p = 20
+(doc/accuracy.md), but it does not level off: its top 0.5 dips more than 2 % below the best (a
+320x240 image of uniform noise: 264 against 273), or it levels off far beyond the range asked for
+(the same image: 333 to 335 from 11 to 12, the range grown to 12 by its best at the end). So only
+at the top of the range asked for (params.pMax), and only once: past the stretch, only a best at
+the end grows the range. */
+bool plateauChunkAbove(const std::vector<double>& grid, const std::vector<double>& scores, double best,
+                       const EstimationParams& params, EstimationParams& chunk);
 //! The lowest p searched: p = -0.4 is kappa = 0.67, a pincushion stronger than any lens's (the fold
 //! is at p = -0.5, Equation 8).
 const double kMinSearchedP = -0.4;

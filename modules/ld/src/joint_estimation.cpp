@@ -226,6 +226,13 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
             }
         };
         searchOn();
+        // A plateau of the summed curve that reaches the range's top: one stretch more.
+        EstimationParams plateauChunk;
+        if (detail::plateauChunkAbove(joint.pValues, joint.houghScores, p0, params, plateauChunk))
+        {
+            addChunk(plateauChunk);
+            searchOn();
+        }
         joint.timings.hough += detail::nowMs() - t;
         joint.p0 = p0;
 

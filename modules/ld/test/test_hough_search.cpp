@@ -287,5 +287,35 @@ TEST(FlatCurveStarts, AreTheOtherSeparatePeaksStrongestFirst)
     EXPECT_TRUE(cv::ld::detail::flatCurveStarts(grid, peaked, {}, 0.8, params).empty());
 }
 
+TEST(SearchRange, APlateauThatReachesTheTopGrowsTheRangeOnce)
+{
+    // fisheye640's 11-11-47 (the default grid 0 .. 3): 4053 at 2.7, 4044 at 3.0, within 2 %.
+    const EstimationParams params;
+    std::vector<double> grid, scores;
+    for (int i = 0; i <= 30; ++i)
+    {
+        grid.push_back(0.1 * i);
+        scores.push_back(i <= 24 ? 2700.0 + 56.0 * i : 4040.0);
+    }
+    scores[27] = 4053.0;
+    EstimationParams chunk;
+    ASSERT_TRUE(cv::ld::detail::plateauChunkAbove(grid, scores, 2.7, params, chunk));
+    EXPECT_NEAR(chunk.pMin, 3.1, 1e-9); // the range's own length past its top, as nextSearchChunk
+    EXPECT_NEAR(chunk.pMax, 6.0, 1e-9);
+    // The top more than 2 % below the best, unscored, or the best itself (nextSearchChunk's case).
+    std::vector<double> below = scores;
+    below.back() = 0.979 * 4053.0;
+    EXPECT_FALSE(cv::ld::detail::plateauChunkAbove(grid, below, 2.7, params, chunk));
+    std::vector<double> unscored = scores;
+    unscored.back() = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_FALSE(cv::ld::detail::plateauChunkAbove(grid, unscored, 2.7, params, chunk));
+    EXPECT_FALSE(cv::ld::detail::plateauChunkAbove(grid, scores, 3.0, params, chunk));
+    // At the highest p searched (kMaxSearchedP) there is nothing above.
+    std::vector<double> high;
+    for (double p : grid)
+        high.push_back(p + cv::ld::detail::kMaxSearchedP - 3.0);
+    EXPECT_FALSE(cv::ld::detail::plateauChunkAbove(high, scores, high[27], params, chunk));
+}
+
 } // namespace
 } // namespace opencv_test

@@ -15,7 +15,9 @@ Gaussian smoothing of standard deviation @p sigma, the 3x3 gradient masks of §2
 norm is invariant under 45° rotations), thresholds taken as percentiles of the gradient norm over
 the whole image, non-maximum suppression along the gradient, and hysteresis.
 
-@param image 1, 3 or 4 channels (gray, BGR, BGRA), CV_8U, CV_16U or CV_32F; at least 8x8.
+@param image 1, 3 or 4 channels (gray, BGR, BGRA), CV_8U, CV_16U or CV_32F; at least 8x8. An
+       8-bit image and the same picture in 16 bits (x 257) or in float holding its levels (x/255,
+       x/65535 or the whole numbers) give the same points bit for bit.
 @param points output std::vector<Point2f> (or Nx1 CV_32FC2) of edge points: the edge pixels, or
        with @p subpixel the peak of the gradient norm along the gradient near each of them.
 @param orientations output std::vector<float> (Nx1 CV_32F): the gradient direction

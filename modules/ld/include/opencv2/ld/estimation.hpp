@@ -96,7 +96,9 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
 /** @brief Estimates the division model of a photograph from its distorted straight lines: the
 whole method of the paper (stages 1-3 of Table 1).
 
-@param image 1, 3 or 4 channels (gray, BGR, BGRA) of CV_8U, CV_16U or CV_32F, at least 8x8.
+@param image 1, 3 or 4 channels (gray, BGR, BGRA) of CV_8U, CV_16U or CV_32F, at least 8x8. The
+       same picture gives the same model in every depth: a CV_32F image holding an 8- or 16-bit
+       picture's levels (x/255 or x/65535, or the whole numbers themselves) is read as that picture.
 @param params estimation parameters (validated first: a bad one throws, naming it).
 @param report optional; filled with p0, p, E(p0), E(p), the lines, the score curve, timings.
 @return the model: centred on the image centre ((w-1)/2, (h-1)/2) for MODEL_K1 (the paper), with
