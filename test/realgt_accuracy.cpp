@@ -288,7 +288,7 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
 scaled with it (pixel centres at integers: c' = (c + 0.5) / 2 - 0.5). A small image's score curve
 is flatter than its lines, and its peak can lie far from where they are straightest (fisheye640's
 11-00-57 at 320x320: peak 2.0, its lines 3.9); stage 3 then starts again from there
-(detail::restartFrom) instead of saying "no lines found" on a photo of a chessboard. */
+(detail::restartAfterRunaway) instead of saying "no lines found" on a photo of a chessboard. */
 TEST(RealLenses, HalfSizePhotosHaveLines)
 {
     for (const char* name : { "fisheye640", "gopro_hero3" })

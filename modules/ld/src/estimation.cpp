@@ -147,11 +147,9 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         }
         if (std::isfinite(outcome.first.ranAwayTo))
         {   // the lines of the peak ran away inside the range: once more from where they went
+            String note;
             const double start =
-                detail::restartFrom(a.hough.pValues, a.hough.scores, a.hough.p0, outcome.first.ranAwayTo);
-            if (!std::isfinite(start))
-                CV_Error(Error::StsObjectNotFound, outcome.first.runawayMessage);
-            const String note = detail::restartNote(a.hough.p0, outcome.first.ranAwayTo, start);
+                detail::restartAfterRunaway(outcome.first, a.hough.pValues, a.hough.scores, a.hough.p0, note);
             outcome = runFrom(start);
             outcome.first.warnings.push_back(note);
             a.hough.p0 = start;

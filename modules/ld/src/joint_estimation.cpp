@@ -303,11 +303,9 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         }
         if (std::isfinite(out.ranAwayTo))
         {   // the lines of the peak ran away inside the range: once more from where they went, as
-            // estimateDivisionModel does (detail::restartFrom)
-            const double start = detail::restartFrom(joint.pValues, joint.houghScores, p0, out.ranAwayTo);
-            if (!std::isfinite(start))
-                CV_Error(Error::StsObjectNotFound, out.runawayMessage);
-            const String note = detail::restartNote(p0, out.ranAwayTo, start);
+            // estimateDivisionModel does (detail::restartAfterRunaway)
+            String note;
+            const double start = detail::restartAfterRunaway(out, joint.pValues, joint.houghScores, p0, note);
             p0 = joint.p0 = start;
             associateAtP0();
             out = detail::refineStage3(lines, p0, size, Vec2d(joint.pValues.front(), joint.pValues.back()), stage3Params,

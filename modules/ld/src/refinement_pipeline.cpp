@@ -681,22 +681,22 @@ void refuseWithoutCeres(const EstimationParams& params)
                  "or use refine = newton with model = k1");
 }
 
-double restartFrom(const std::vector<double>& grid, const std::vector<double>& scores, double p0, double ranAwayTo)
+double restartAfterRunaway(const Stage3Outcome& out, const std::vector<double>& grid, const std::vector<double>& scores,
+                           double p0, String& note)
 {
-    double best = std::numeric_limits<double>::quiet_NaN();
+    double start = std::numeric_limits<double>::quiet_NaN();
     const size_t n = std::min(grid.size(), scores.size());
     for (size_t i = 0; i < n; ++i)
-        if (std::isfinite(scores[i]) && (!std::isfinite(best) || std::abs(grid[i] - ranAwayTo) < std::abs(best - ranAwayTo)))
-            best = grid[i];
-    return std::isfinite(best) && std::abs(best - p0) > 1e-9 ? best : std::numeric_limits<double>::quiet_NaN();
-}
-
-String restartNote(double p0, double ranAwayTo, double start)
-{
-    return format("the lines of the Hough peak p0 = %.2f wanted p = %.3f, farther from it than a peak's own lines move, "
+        if (std::isfinite(scores[i]) &&
+            (!std::isfinite(start) || std::abs(grid[i] - out.ranAwayTo) < std::abs(start - out.ranAwayTo)))
+            start = grid[i];
+    if (!std::isfinite(start) || std::abs(start - p0) <= 1e-9)
+        CV_Error(Error::StsObjectNotFound, out.runawayMessage);
+    note = format("the lines of the Hough peak p0 = %.2f wanted p = %.3f, farther from it than a peak's own lines move, "
                   "so the peak is not theirs: stage 3 started again from p0 = %.2f, the scored value nearest to it, "
                   "and its lines stayed there",
-                  p0, ranAwayTo, start);
+                  p0, out.ranAwayTo, start);
+    return start;
 }
 
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,

@@ -141,18 +141,18 @@ past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
 "no lines found": the caller searches up to there and calls again. With @p restartOnRunaway, a
 refinement that runs away inside the range returns at once with ranAwayTo set: the caller starts
-again from the scored p nearest to it (restartFrom), once. */
+again from the scored p nearest to it (restartAfterRunaway), once. */
 Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size, Vec2d pSearched,
                            const EstimationParams& params, double searchRadius = 0, bool searchFurther = false,
                            bool restartOnRunaway = false);
 
-/** Where stage 3 starts again after its lines ran away from the Hough peak p0 to @p ranAwayTo
-inside the searched range (refineStage3 says why): the scored value of @p grid nearest to it, or NaN
-when that is p0 itself (the caller then says "no lines found"). */
-double restartFrom(const std::vector<double>& grid, const std::vector<double>& scores, double p0, double ranAwayTo);
-
-//! The note an estimate restarted after a runaway carries.
-String restartNote(double p0, double ranAwayTo, double start);
+/** Where stage 3 starts again after its lines ran away from the Hough peak @p p0 to
+out.ranAwayTo inside the searched range (refineStage3 says why): the scored value of @p grid
+nearest to where they went, with in @p note the warning the estimate then carries. Throws "no lines
+found" (out.runawayMessage) when that value is p0 itself. The single and the joint estimate both
+restart through it, once. */
+double restartAfterRunaway(const Stage3Outcome& out, const std::vector<double>& grid, const std::vector<double>& scores,
+                           double p0, String& note);
 
 /** Fills @p report from stage 3's outcome: the model's fields (p, k1, E, lines' counts, which
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).
