@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -167,15 +168,32 @@ TEST(RealLenses, ActionCamera)
 curve is flat within 14 % and its maximum, p = 0.8, is noise (the lens's best p over the frame is
 1.49). From there the lines settled at p = 0.88, 9.9 px from the truth; the curve's other peaks
 are starts too now, and the lines chose (detail::mostConsistentRun). */
+//! One photo of a set estimated with the default parameters, with the set's truth and floor.
+struct OnePhoto
+{
+    TruthSet truth;
+    double floor = 0;
+    ld::EstimationReport r;
+    ld::DivisionModel m;
+};
+
+OnePhoto estimateOnePhoto(const std::string& dir, const std::string& file)
+{
+    OnePhoto o;
+    o.truth = TruthSet::load(dir);
+    o.floor = divisionFloor(o.truth).error.rmsPx;
+    const Mat img = imread(dir + "/" + file, IMREAD_UNCHANGED);
+    if (img.empty())
+        throw std::runtime_error("cannot read " + dir + "/" + file);
+    o.m = ld::estimateDivisionModel(img, ld::EstimationParams(), &o.r);
+    return o;
+}
+
 TEST(RealLenses, AFlatScoreCurveIsDecidedByTheLines)
 {
     LD_REALGT_SET(dir, "gopro_hero3");
-    const TruthSet truth = TruthSet::load(dir);
-    const double floor = divisionFloor(truth).error.rmsPx;
-    const Mat img = imread(dir + "/3D_L0503.JPG", IMREAD_UNCHANGED);
-    ASSERT_FALSE(img.empty());
-    ld::EstimationReport r;
-    const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
+    const OnePhoto o = estimateOnePhoto(dir, "3D_L0503.JPG");
+    const ld::EstimationReport& r = o.r;
     EXPECT_LT(r.evidence.peakProminence, 0.15);
     const double best = r.pValues[std::max_element(r.houghScores.begin(), r.houghScores.end()) - r.houghScores.begin()];
     EXPECT_NE(r.p0, best); // another peak won
@@ -183,7 +201,7 @@ TEST(RealLenses, AFlatScoreCurveIsDecidedByTheLines)
         return w.rfind("the Hough score curve is flat, so its highest value p = 0.80 is no better a start", 0) == 0;
     }));
     EXPECT_FALSE(r.reliable); // the curve is still flat: the estimate says so
-    EXPECT_LE(wholeImageError(truth, m).rmsPx, 2 * floor);
+    EXPECT_LE(wholeImageError(o.truth, o.m).rmsPx, 2 * o.floor);
 }
 
 /* 11-11-47 of the full-frame fisheye: its score curve flattens into a plateau from p = 2.4 to the
@@ -193,14 +211,9 @@ plateau that reaches the top is searched one stretch further (detail::plateauChu
 TEST(RealLenses, AScorePlateauThatReachesTheRangesTopIsSearchedFurther)
 {
     LD_REALGT_SET(dir, "fisheye640");
-    const TruthSet truth = TruthSet::load(dir);
-    const double floor = divisionFloor(truth).error.rmsPx;
-    const Mat img = imread(dir + "/04E6768321D0_07-27-2015_11-11-47.jpg", IMREAD_UNCHANGED);
-    ASSERT_FALSE(img.empty());
-    ld::EstimationReport r;
-    const ld::DivisionModel m = ld::estimateDivisionModel(img, ld::EstimationParams(), &r);
-    EXPECT_GT(r.pValues.back(), 3.05); // the range grew past the default top
-    EXPECT_LE(wholeImageError(truth, m).rmsPx, std::max(2 * floor, floor + 0.5));
+    const OnePhoto o = estimateOnePhoto(dir, "04E6768321D0_07-27-2015_11-11-47.jpg");
+    EXPECT_GT(o.r.pValues.back(), 3.05); // the range grew past the default top
+    EXPECT_LE(wholeImageError(o.truth, o.m).rmsPx, std::max(2 * o.floor, o.floor + 0.5));
 }
 
 TEST(RealLenses, NullControlIsNotMadeWorse)
