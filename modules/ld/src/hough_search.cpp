@@ -190,7 +190,7 @@ bool plateauChunkAbove(const std::vector<double>& grid, const std::vector<double
     const double hi = grid.back();
     // The range asked for (params.pMax) only: once the search has grown it (its best at the end),
     // its top is where that rule put it, and a curve that still levels off far beyond is what
-    // an image of noise makes (above).
+    // an image of noise makes (improved_hough.hpp gives the measurements).
     if (hi > params.pMax + 1e-9)
         return false;
     // A plateau, not a value that happens to be close: every value over the top kCoarseStep (the
