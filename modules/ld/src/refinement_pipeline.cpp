@@ -934,8 +934,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             trial.modelKind = extendedKind;
             trial.rMax = extRMax;
             extendedUncertainty(trial, lines, correlation);
-            keep = trial.cornerStd <= kMaxExtendedCornerStd;
-            if (keep)
+            const bool determined = trial.cornerStd <= kMaxExtendedCornerStd;
             {   /* and only where it predicts lines it was not fitted to better than one parameter
                 does: two-fold cross-validation (the halves: below), each held-out line's gain its
                 sum of squared distances under one parameter minus under the extended model, both
@@ -979,19 +978,42 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                         photo += !im.lines.empty();
                     }
                 }
-                std::vector<double> gain;
-                for (int f = 0; f < 2 && keep; ++f)
-                {
-                    const RefinementResult a = refineK1(half[f], refined.p);
-                    const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), res.model, size,
-                                                                        extendedKind, params, 0.0, false, searchRadius);
-                    keep = !runsOff(b.model);
-                    for (const DetectedLine& l : half[1 - f])
-                        if (l.points.size() >= 2)
-                            gain.push_back((lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
-                                           (double)l.points.size());
-                }
-                keep = keep && signedRankZ(gain) > minGainZ;
+                /* The cross-validation runs when the corners refuse the extension too. Held-out
+                lines that prefer the second term of a lens that is not strong barrel beyond chance
+                (z > kSinglePhotoSecondTermZ, the bar at which one photo keeps the term) show that
+                the one-parameter model returned misses something the lines see: such a lens's
+                division model fits its optics to within the edge points' noise (kStrongBarrelKappa),
+                so its lines should not tell the two models apart. With the extension undetermined
+                at the corners, how far off the borders are is not known, and the verdict says so
+                (Stage3Outcome::preferredUndetermined). A strong lens's lines prefer the term as a
+                rule, since one parameter cannot follow it (its floor): there this says nothing new,
+                and flagging it flagged 5 of fisheye640's 12 photos within their bound, at about
+                1 px (doc/confidence.md). The two folds are independent fits, run side by side;
+                their gains are combined in fold order. */
+                std::vector<double> foldGain[2];
+                bool foldRanOff[2] = { false, false };
+                parallel_for_(Range(0, 2), [&](const Range& folds) {
+                    for (int f = folds.start; f < folds.end; ++f)
+                    {
+                        const RefinementResult a = refineK1(half[f], refined.p);
+                        const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), res.model, size,
+                                                                            extendedKind, params, 0.0, false,
+                                                                            searchRadius);
+                        foldRanOff[f] = runsOff(b.model);
+                        for (const DetectedLine& l : half[1 - f])
+                            if (l.points.size() >= 2)
+                                foldGain[f].push_back(
+                                    (lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
+                                    (double)l.points.size());
+                    }
+                });
+                std::vector<double> gain = foldGain[0];
+                gain.insert(gain.end(), foldGain[1].begin(), foldGain[1].end());
+                const bool foldsFitted = !foldRanOff[0] && !foldRanOff[1];
+                const double z = signedRankZ(gain);
+                keep = determined && foldsFitted && z > minGainZ;
+                if (!strongBarrel && !determined && foldsFitted && z > kSinglePhotoSecondTermZ)
+                    out.preferredUndetermined = { extendedKind, z, trial.cornerStd };
             }
         }
         if (mayExtend && (ranOff || !keep))

@@ -111,6 +111,18 @@ struct Stage3Outcome
     //! the extended model was chosen by the rule for strong barrel lenses (not asked for), or that
     //! rule fitted one and kept the one-parameter model
     bool automaticModel = false;
+    /** That rule's second term about the image centre (a lens that is not strong barrel), when
+    it was refused only because its corners are not determined (cornerStd over
+    kMaxExtendedCornerStd) while the held-out lines prefer it beyond chance (z over
+    kSinglePhotoSecondTermZ): the one-parameter model returned then misses what the lines see, by
+    an amount they do not tell at the borders, and the verdict says so. z is NaN when that did not
+    happen. */
+    struct PreferredExtension
+    {
+        int kind = MODEL_K1;
+        double z = std::numeric_limits<double>::quiet_NaN();
+        double cornerStd = std::numeric_limits<double>::quiet_NaN();
+    } preferredUndetermined;
     //! with searchFurther: the p beyond the searched range the refinement went to (NaN: it did not);
     //! the rest of the outcome is then unset
     double searchFurtherTo = std::numeric_limits<double>::quiet_NaN();
