@@ -935,6 +935,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             trial.rMax = extRMax;
             extendedUncertainty(trial, lines, correlation);
             const bool determined = trial.cornerStd <= kMaxExtendedCornerStd;
+            keep = false;
+            if (determined || !strongBarrel) // (the verdict's use of it, below)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
                 does: two-fold cross-validation (the halves: below), each held-out line's gain its
                 sum of squared distances under one parameter minus under the extended model, both
@@ -978,18 +980,18 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                         photo += !im.lines.empty();
                     }
                 }
-                /* The cross-validation runs when the corners refuse the extension too. Held-out
-                lines that prefer the second term of a lens that is not strong barrel beyond chance
+                /* For a lens that is not strong barrel the cross-validation runs when the corners
+                refuse the term too. Held-out lines that prefer it beyond chance there
                 (z > kSinglePhotoSecondTermZ, the bar at which one photo keeps the term) show that
                 the one-parameter model returned misses something the lines see: such a lens's
                 division model fits its optics to within the edge points' noise (kStrongBarrelKappa),
                 so its lines should not tell the two models apart. With the extension undetermined
                 at the corners, how far off the borders are is not known, and the verdict says so
                 (Stage3Outcome::preferredUndetermined). A strong lens's lines prefer the term as a
-                rule, since one parameter cannot follow it (its floor): there this says nothing new,
-                and flagging it flagged 5 of fisheye640's 12 photos within their bound, at about
-                1 px (doc/confidence.md). The two folds are independent fits, run side by side;
-                their gains are combined in fold order. */
+                rule, since one parameter cannot follow it (its floor): there this says nothing new
+                (flagging it flagged 5 of fisheye640's 12 photos within their bound, at about 1 px;
+                doc/confidence.md), and a refused term is not cross-validated. The two folds are
+                independent fits, run side by side; their gains are combined in fold order. */
                 std::vector<double> foldGain[2];
                 bool foldRanOff[2] = { false, false };
                 parallel_for_(Range(0, 2), [&](const Range& folds) {
@@ -1012,7 +1014,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 const bool foldsFitted = !foldRanOff[0] && !foldRanOff[1];
                 const double z = signedRankZ(gain);
                 keep = determined && foldsFitted && z > minGainZ;
-                if (!strongBarrel && !determined && foldsFitted && z > kSinglePhotoSecondTermZ)
+                if (!determined && foldsFitted && z > kSinglePhotoSecondTermZ)
                     out.preferredUndetermined = { extendedKind, z, trial.cornerStd };
             }
         }
