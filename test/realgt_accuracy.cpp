@@ -43,8 +43,9 @@ struct SetRun
     double floor = 0, none = 0;
     std::vector<double> errors, ps;
     std::vector<bool> reliable;
-    std::vector<std::vector<std::string>> warnings;
-    std::vector<size_t> photo; //!< truth.photos index of each estimate (errors, ps, reliable, warnings)
+    std::vector<int> fittedModel;
+    std::vector<double> cornerStd;
+    std::vector<size_t> photo; //!< truth.photos index of each estimate (errors ... cornerStd)
     std::vector<Mat> images;
     int failures = 0;
 };
@@ -72,7 +73,8 @@ SetRun runSetUncached(const std::string& folder, int limit)
             s.errors.push_back(wholeImageError(s.truth, m).rmsPx);
             s.ps.push_back(r.p);
             s.reliable.push_back(r.reliable);
-            s.warnings.emplace_back(r.warnings.begin(), r.warnings.end());
+            s.fittedModel.push_back(r.fittedModel);
+            s.cornerStd.push_back(r.cornerStd);
             s.photo.push_back(i);
         }
         catch (const cv::Exception& e)
@@ -627,36 +629,43 @@ TEST(RealLenses, ReLensedMildLensesJointReachTheFloor)
     }
 }
 
-TEST(RealLenses, AMildLensWhoseHeldOutLinesWantAnUndeterminedSecondTermIsFlagged)
+TEST(RealLenses, AMildLensKeepsTheSecondTermItsLinesWantWhereverItsCornersAre)
 {
     /* A lens that is not strong barrel, whose one-parameter model should fit it to the edge points'
-    noise, while the lines held out of the fit are straighter with the second term beyond chance,
-    which is not determined at the corners: the one-parameter model returned misses what the lines
-    see, and the verdict says so. Against the truth: on the mild barrel and the pincushion (floors
-    0.22 and 0.18 px) every photo flagged for it lies beyond max(2 floor, floor + 1 px), and before
-    the rule each of them was claimed reliable (measured: 3 photos of each set, 1.25 to 2.59 px). */
+    noise, while the lines held out of the fit are straighter with the second term beyond chance:
+    the term is kept even where the photo does not determine its corners, and the verdict flags
+    it. Against the truth, over the mild barrel and the pincushion (floors 0.22 and 0.18 px): those
+    photos' mean error is below the one-parameter model's on the same photos (measured: 3 of each
+    set, 1.50 against 1.90 px), and before, the one-parameter model was claimed reliable there. */
     if (!ld::haveCeresRefinement())
         GTEST_SKIP() << "this build of ld has no Ceres: the second term needs it";
-    const std::string reason = "unreliable: lines held out of the fit are straighter under the k1k2 model";
+    double withTerm = 0, oneParameter = 0;
+    int kept = 0;
     for (double k1 : { -0.05, 0.05 })
     {
         const std::string dir = relensedSet(k1, 0);
         if (dir.empty())
             GTEST_SKIP() << "LD_TEST_DATA is not set: real-lens accuracy skipped";
         const SetRun& s = runSet(dir);
-        const double bound = std::max(2 * s.floor, s.floor + 1.0);
-        int flagged = 0;
         for (size_t i = 0; i < s.errors.size(); ++i)
-            for (const std::string& w : s.warnings[i])
-                if (w.rfind(reason, 0) == 0)
-                {
-                    ++flagged;
-                    EXPECT_FALSE(s.reliable[i]);
-                    EXPECT_GT(s.errors[i], bound) << s.truth.photos[s.photo[i]].file << ", k1 = " << k1 << ": " << w;
-                }
-        std::printf("k1 = %g: %d photos flagged for an undetermined second term their lines want\n", k1, flagged);
-        EXPECT_GE(flagged, 1) << "k1 = " << k1;
+        {
+            // the term kept where its corners are not determined: beyond the verdict's 1 px corner bound
+            if (s.fittedModel[i] != (int)ld::MODEL_K1K2 || !(s.cornerStd[i] > 1.0))
+                continue;
+            const std::string file = s.truth.photos[s.photo[i]].file;
+            ++kept;
+            EXPECT_FALSE(s.reliable[i]) << file << ", k1 = " << k1;
+            ld::EstimationParams one;
+            one.extendStrongLenses = false;
+            const ld::DivisionModel m = ld::estimateDivisionModel(s.images[i], one);
+            withTerm += s.errors[i];
+            oneParameter += wholeImageError(s.truth, m).rmsPx;
+        }
     }
+    std::printf("%d photos keep an undetermined second term: mean error %.2f px, with one parameter %.2f px\n", kept,
+                kept ? withTerm / kept : 0.0, kept ? oneParameter / kept : 0.0);
+    ASSERT_GE(kept, 2);
+    EXPECT_LT(withTerm, oneParameter);
 }
 
 TEST(RealLenses, ReLensedMildBarrelMeetsTheTargetsPhotoByPhoto)

@@ -253,18 +253,6 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     if (!out.automaticModel && out.modelKind != params.model)
         reasons.push_back("the extended model's centre (or k2) is not determined by these lines (see the warning "
                           "above): the one-parameter model was returned instead");
-    /* The one-parameter model returned although the lines it was not fitted to prefer the second
-    term beyond chance: it is biased, and the extension that would mend it is not determined at the
-    corners, so neither model's corners can be trusted to the uncertainty of the first. Its own
-    corner figure (below) measures only the noise of the lines, not this bias. */
-    if (out.modelKind == MODEL_K1 && std::isfinite(out.preferredUndetermined.z))
-        reasons.push_back(format("lines held out of the fit are straighter under the %s model than under the "
-                                 "one-parameter model returned (signed-rank z = %.1f), but these lines do not "
-                                 "determine that model at the corners (one standard deviation moves them by %.1f px): "
-                                 "the correction of the borders is off by an amount they cannot tell; add photos "
-                                 "with --joint",
-                                 distortionModelName(out.preferredUndetermined.kind).c_str(),
-                                 out.preferredUndetermined.z, out.preferredUndetermined.cornerStd));
     // A centre whose 3-sigma range covers the whole region a lens's centre may lie in (the
     // fallback's bound, a fifth of r_max about the image centre) is not determined by the lines.
     const double centreSd = std::hypot(report.centerStd.x, report.centerStd.y);

@@ -936,7 +936,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             extendedUncertainty(trial, lines, correlation);
             const bool determined = trial.cornerStd <= kMaxExtendedCornerStd;
             keep = false;
-            if (determined || !strongBarrel) // (the verdict's use of it, below)
+            if (determined || !strongBarrel) // (an undetermined term of a mild lens: below)
             {   /* and only where it predicts lines it was not fitted to better than one parameter
                 does: two-fold cross-validation (the halves: below), each held-out line's gain its
                 sum of squared distances under one parameter minus under the extended model, both
@@ -981,17 +981,24 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                     }
                 }
                 /* For a lens that is not strong barrel the cross-validation runs when the corners
-                refuse the term too. Held-out lines that prefer it beyond chance there
-                (z > kSinglePhotoSecondTermZ, the bar at which one photo keeps the term) show that
-                the one-parameter model returned misses something the lines see: such a lens's
-                division model fits its optics to within the edge points' noise (kStrongBarrelKappa),
-                so its lines should not tell the two models apart. With the extension undetermined
-                at the corners, how far off the borders are is not known, and the verdict says so
-                (Stage3Outcome::preferredUndetermined). A strong lens's lines prefer the term as a
-                rule, since one parameter cannot follow it (its floor): there this says nothing new
-                (flagging it flagged 5 of fisheye640's 12 photos within their bound, at about 1 px;
-                doc/confidence.md), and a refused term is not cross-validated. The two folds are
-                independent fits, run side by side; their gains are combined in fold order. */
+                refuse the term too, and the term is kept if the held-out lines want it beyond
+                chance there (z > kSinglePhotoSecondTermZ, the bar at which one photo keeps it at
+                all). Such a lens's division model fits its optics to within the edge points' noise
+                (kStrongBarrelKappa), so lines that tell the two models apart show that one
+                parameter misses something they see (a polynomial or two-term lens, a bent sheet),
+                and the one-parameter model's corners, whose noise is small, are off by that bias.
+                So the choice is by predictive error here too, and the corners' uncertainty is the
+                verdict's to report: it flags every such model (its corner bound). Measured against
+                the truth on the 17 evaluation sets (doc/accuracy.md): 26 photos of 6 mild lenses
+                keep the term this way, 23 of them closer to the truth (a two-term lens's median
+                5.79 -> 2.75 px) and 3 farther (by 0.05 to 0.68 px); before, the one-parameter
+                model was claimed reliable on 21 of them. A
+                strong lens's lines want the term as a rule, since one parameter cannot follow it
+                (its floor), so there the corner bound still decides and a refused term is not
+                cross-validated: keeping it on the same terms flagged 7 of fisheye640's 11 photos
+                within their bound and 3 of gopro_hero3's 13, past the verdict's 1 in 5. The two
+                folds are independent fits, run side by side; their gains are combined in fold
+                order. */
                 std::vector<double> foldGain[2];
                 bool foldRanOff[2] = { false, false };
                 parallel_for_(Range(0, 2), [&](const Range& folds) {
@@ -1013,9 +1020,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 gain.insert(gain.end(), foldGain[1].begin(), foldGain[1].end());
                 const bool foldsFitted = !foldRanOff[0] && !foldRanOff[1];
                 const double z = signedRankZ(gain);
-                keep = determined && foldsFitted && z > minGainZ;
-                if (!determined && foldsFitted && z > kSinglePhotoSecondTermZ)
-                    out.preferredUndetermined = { extendedKind, z, trial.cornerStd };
+                keep = foldsFitted && (determined ? z > minGainZ : z > kSinglePhotoSecondTermZ);
             }
         }
         if (mayExtend && (ranOff || !keep))

@@ -72,12 +72,18 @@ both halves, so a z merely above 0 follows the scene about as often as the lens.
 re-lensed action-camera photos (21 each, doc/accuracy.md), median (worst) whole-image error with
 one parameter / with z > 0 / with this bar: k1 = -0.1 (floor 0.98 px) 2.47 (4.18) / 1.22 (8.32) /
 1.22 (3.12); no distortion 0.32 / 0.51 / 0.32; pincushion k1 = 0.05 (floor 0.18) 0.77 / 0.96 /
-0.86; barrel k1 = -0.05 (floor 0.22) 0.77 / 0.88 / 0.88. */
+0.86; barrel k1 = -0.05 (floor 0.22) 0.77 / 0.88 / 0.88. The same bar keeps the term of a lens that
+is not strong barrel, in one photo or several, where its corners are not determined
+(kMaxExtendedCornerStd): lines that tell the models apart beyond chance show the one-parameter
+model's bias, and the verdict flags the model by its corners (refineStage3). */
 const double kSinglePhotoSecondTermZ = 1.96;
-/** The extended model replaces the one-parameter one only while one standard deviation of it moves
-no corner by more than this (px): the verdict's bound on a model's uncertainty
+/** A strong lens's extended model replaces the one-parameter one only while one standard deviation
+of it moves no corner by more than this (px): the verdict's bound on a model's uncertainty
 (estimate_confidence.cpp), so the second term never trades the one-parameter model's bias for an
-extrapolation the lines do not support. */
+extrapolation the lines do not support. Such a lens's lines want the term as a rule (its floor), so
+their preference alone does not decide; a milder lens's lines want it beyond chance only when one
+parameter misses what they see, and then that decides (kSinglePhotoSecondTermZ). The extended
+model asked for (`--model`) is kept whatever its corners, with its verdict. */
 const double kMaxExtendedCornerStd = 1.0;
 
 //! One image's part in stage 3: its edge points, prepared once, and its lines.
@@ -111,18 +117,6 @@ struct Stage3Outcome
     //! the extended model was chosen by the rule for strong barrel lenses (not asked for), or that
     //! rule fitted one and kept the one-parameter model
     bool automaticModel = false;
-    /** That rule's second term about the image centre (a lens that is not strong barrel), when
-    it was refused only because its corners are not determined (cornerStd over
-    kMaxExtendedCornerStd) while the held-out lines prefer it beyond chance (z over
-    kSinglePhotoSecondTermZ): the one-parameter model returned then misses what the lines see, by
-    an amount they do not tell at the borders, and the verdict says so. z is NaN when that did not
-    happen. */
-    struct PreferredExtension
-    {
-        int kind = MODEL_K1;
-        double z = std::numeric_limits<double>::quiet_NaN();
-        double cornerStd = std::numeric_limits<double>::quiet_NaN();
-    } preferredUndetermined;
     //! with searchFurther: the p beyond the searched range the refinement went to (NaN: it did not);
     //! the rest of the outcome is then unset
     double searchFurtherTo = std::numeric_limits<double>::quiet_NaN();
@@ -147,7 +141,7 @@ which are kept when they are determined (corner uncertainty at most kMaxExtended
 predict held-out lines better than one parameter does (cross-validation) and the fit does not run
 off; so is any other lens, with k2 about the image centre, on the same terms over kSecondTermPhotos
 images or more and in one image when its held-out lines want it significantly
-(kSinglePhotoSecondTermZ);
+(kSinglePhotoSecondTermZ), and, determined or not, wherever they want it that much;
 Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
 past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of
