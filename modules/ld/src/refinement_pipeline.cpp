@@ -989,7 +989,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 and the one-parameter model's corners, whose noise is small, are off by that bias.
                 So the choice is by predictive error here too, and the corners' uncertainty is the
                 verdict's to report: it flags every such model (its corner bound). Measured against
-                the truth on the 17 evaluation sets (doc/accuracy.md): 26 photos of 6 mild lenses
+                the truth on the 17 evaluation sets (doc/accuracy.md): 26 photos of 8 mild lenses
                 keep the term this way, 23 of them closer to the truth (a two-term lens's median
                 5.79 -> 2.75 px) and 3 farther (by 0.05 to 0.68 px); before, the one-parameter
                 model was claimed reliable on 21 of them. A
