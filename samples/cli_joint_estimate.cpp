@@ -29,6 +29,7 @@ ld::EstimationReport imageReport(const ld::JointEstimationReport& joint, size_t 
     // How far to trust it.
     r.pStd = all.pStd;
     r.cornerStd = all.cornerStd;
+    r.imageStd = all.imageStd;
     r.evidence = all.evidence;
     r.reliable = all.reliable;
     r.warnings = all.warnings;

@@ -59,7 +59,8 @@ void saveModel(const std::string& path, const ld::DivisionModel& model, Size siz
     fs << "model" << model;
     fs << "image_width" << size.width << "image_height" << size.height;
     fs << "p" << model.pForImage(size);
-    fs << "uncertainty" << "{" << "p_std" << report.pStd << "corner_px" << report.cornerStd << "}";
+    fs << "uncertainty" << "{" << "p_std" << report.pStd << "corner_px" << report.cornerStd << "image_px"
+       << report.imageStd << "}";
     fs << "reliable" << (int)report.reliable;
     fs << "warnings" << "[";
     for (const String& w : report.warnings)

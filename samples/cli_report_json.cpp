@@ -122,6 +122,7 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
         j.key("p_std").value(rep.pStd);
         j.key("kappa_std").value(rep.kappaStd);
         j.key("corner_px").value(rep.cornerStd);
+        j.key("image_px").value(rep.imageStd);
         j.endObject();
         // A circular fisheye: the image circle found and the disc the estimate used (p0 and the
         // Hough curve are p about its radius); null for other photos.

@@ -503,7 +503,7 @@ int main(int argc, char** argv)
             if (o.applyModel.empty())
             {
                 fs << "uncertainty" << "{" << "p_std" << report.joint.pStd << "corner_px" << report.joint.cornerStd
-                   << "}";
+                   << "image_px" << report.joint.imageStd << "}";
                 fs << "reliable" << (int)report.joint.reliable;
                 fs << "warnings" << "[";
                 for (const String& w : report.joint.warnings)
@@ -540,7 +540,7 @@ int main(int argc, char** argv)
             const ld::EstimationReport& jr = report.joint;
             const ld::EstimationEvidence& ev = jr.evidence;
             j += ", \"uncertainty\": {\"p_std\": " + jsonNumber(jr.pStd) + ", \"corner_px\": " +
-                 jsonNumber(jr.cornerStd) + "}";
+                 jsonNumber(jr.cornerStd) + ", \"image_px\": " + jsonNumber(jr.imageStd) + "}";
             j += ", \"evidence\": {\"num_lines\": " + std::to_string(jr.numLines) +
                  ", \"num_points\": " + std::to_string(jr.numPoints) + ", \"reach\": " + jsonNumber(ev.reach) +
                  ", \"line_agreement\": " + jsonNumber(ev.lineAgreement) +

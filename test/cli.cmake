@@ -78,6 +78,7 @@ ld_cli_test(json_keys ARGS --json -
   --expect "${keys}"
   --expect "{'k1','cx','cy','p'} <= set(d['model'])"
   --expect "{'edges','hough','refine','undistort','total'} <= set(d['timings_ms'])"
+  --expect "set(d['uncertainty']) == {'p_std','kappa_std','corner_px','image_px'} and 0 < d['uncertainty']['image_px'] < d['uncertainty']['corner_px']"
   --expect "all(isinstance(d[k], (int, float)) and not isinstance(d[k], bool) for k in ['width','height','p0','error0','error','num_lines','num_points'])"
   --expect "all(isinstance(v, (int, float)) for v in list(d['model'].values()) + list(d['timings_ms'].values()))"
   --expect "d['width'] == 640 and d['height'] == 480 and near(d['model']['p'], 0.73, 0.01)"

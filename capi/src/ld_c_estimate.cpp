@@ -85,6 +85,7 @@ void storeReport(ld_report* out, const cv::ld::EstimationReport& r, const cv::ld
     v.kappa_std = r.kappaStd;
     v.image_circle_radius = r.imageCircleRadius;
     v.search_radius = r.searchRadius;
+    v.image_px = r.imageStd;
     v.time_edges_ms = r.timings.edges;
     v.time_hough_ms = r.timings.hough;
     v.time_association_ms = r.timings.association;

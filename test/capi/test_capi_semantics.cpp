@@ -91,6 +91,8 @@ void expectSameEstimate(const cv::Mat& img, const ld_params& cp, const cv::ld::E
     EXPECT_EQ(rep.fitted_model, ref.fittedModel);
     EXPECT_EQ(rep.p_std, ref.pStd);
     EXPECT_EQ(rep.corner_px, ref.cornerStd);
+    EXPECT_EQ(rep.image_px, ref.imageStd);
+    EXPECT_GT(rep.image_px, 0.0);
     EXPECT_EQ(rep.reach, ref.evidence.reach);
     EXPECT_EQ(rep.line_agreement, ref.evidence.lineAgreement);
     EXPECT_EQ(rep.line_spread_p, ref.evidence.lineSpreadP);

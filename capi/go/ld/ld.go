@@ -382,6 +382,9 @@ type Report struct {
 	// frame, Kappa <= -1) has no p: P and PStd are NaN. ImageCircleRadius is its image circle (0:
 	// none), SearchRadius the radius P0 and the Hough curve's p are about.
 	Kappa, KappaStd, ImageCircleRadius, SearchRadius float64
+	// ImagePx: what one standard deviation of the model moves the photo's pixels by, RMS over the
+	// frame (px); a strong lens's extended model is judged by it.
+	ImagePx float64
 }
 
 // Line is a detected line: cos(Angle) x + sin(Angle) y + Distance = 0 in corrected coordinates
@@ -450,7 +453,7 @@ func copyResult(res *C.ld_result) (*Result, error) {
 		AtRangeEnd: r.at_range_end != 0, Reliable: r.reliable != 0,
 		CenterStdX: float64(r.center_std_x), CenterStdY: float64(r.center_std_y), K2Std: float64(r.k2_std),
 		Kappa: float64(r.kappa), KappaStd: float64(r.kappa_std), ImageCircleRadius: float64(r.image_circle_radius),
-		SearchRadius: float64(r.search_radius),
+		SearchRadius: float64(r.search_radius), ImagePx: float64(r.image_px),
 	}
 	var n C.size_t
 	if err := call(func() C.ld_status { return C.ld_result_line_count(res, &n) }); err != nil {

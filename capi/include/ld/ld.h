@@ -278,6 +278,10 @@ typedef struct ld_report {
     double kappa_std;            /**< standard deviation of kappa */
     double image_circle_radius;  /**< a circular fisheye's image circle, px about the centre; 0: none */
     double search_radius;        /**< the radius p0 and the Hough curve's p are about (r_max, or the disc) */
+    /* Appended (ABI rule 2). */
+    double image_px;             /**< what one standard deviation of the model moves the photo's pixels
+                                      by, RMS over the frame, px (zoom removed); a strong lens's extended
+                                      model is judged by it (doc/confidence.md) */
 } ld_report;
 
 /** Opaque, immutable outcome of an estimate: the report, the lines and their points, the Hough

@@ -136,6 +136,8 @@ class Report(ctypes.Structure):
         ("kappa_std", c_double),
         ("image_circle_radius", c_double),
         ("search_radius", c_double),
+        # appended
+        ("image_px", c_double),
     ]
 
 

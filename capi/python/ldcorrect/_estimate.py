@@ -64,6 +64,7 @@ class Report:
     kappa_std: float
     image_circle_radius: float  #: a circular fisheye's image circle, px (0: none)
     search_radius: float      #: the radius p0 and the Hough curve's p are about
+    image_px: float           #: what one standard deviation moves the pixels by, RMS over the frame
 
     @staticmethod
     def _from_c(r: _capi.Report) -> "Report":
@@ -76,8 +77,10 @@ class Report:
 
     @property
     def uncertainty(self) -> dict:
-        """``{"p_std": ..., "corner_px": ...}``, as ld_correct --json writes it."""
-        return {"p_std": self.p_std, "corner_px": self.corner_px}
+        """``{"p_std": ..., "kappa_std": ..., "corner_px": ..., "image_px": ...}``, as ld_correct --json
+        writes it."""
+        return {"p_std": self.p_std, "kappa_std": self.kappa_std, "corner_px": self.corner_px,
+                "image_px": self.image_px}
 
 
 @dataclass(frozen=True)

@@ -102,7 +102,9 @@ def test_estimate_recovers_p(ld, p):
     assert r.report.p_std > 0 and r.report.corner_px > 0
     assert abs(r.model.p - p) <= max(3 * r.report.p_std, 0.01)
     assert r.report.refined_by == "newton" and r.report.fitted_model == "k1"
-    assert r.report.uncertainty == {"p_std": r.report.p_std, "corner_px": r.report.corner_px}
+    assert r.report.uncertainty == {"p_std": r.report.p_std, "kappa_std": r.report.kappa_std,
+                                    "corner_px": r.report.corner_px, "image_px": r.report.image_px}
+    assert 0 < r.report.image_px < r.report.corner_px
     assert r.report.p_searched_min <= r.report.p0 <= r.report.p_searched_max
 
 

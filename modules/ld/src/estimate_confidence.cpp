@@ -189,6 +189,7 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
     // kappa = k1 r_max^2 = -p / (1 + p), so d kappa = -d p / (1 + p)^2
     const double kappaStd = out.pStd / ((1 + pSearch) * (1 + pSearch));
     report.cornerStd = out.cornerStd >= 0 ? out.cornerStd : cornerDisplacement(chosen.model, out.rMax, kappaStd);
+    report.imageStd = out.imageStd >= 0 ? out.imageStd : std::numeric_limits<double>::quiet_NaN();
     report.centerStd = out.centerStd;
     report.k2Std = out.k2Std;
 

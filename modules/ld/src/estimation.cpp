@@ -10,7 +10,7 @@ namespace ld {
 EstimationReport::EstimationReport()
     : linesFound(false), rMax(0), p0(0), p(0), k1(0), kappa(0), kappaStd(0), searchRadius(0), imageCircleRadius(0),
       error0(0), error(0), numEdgePoints(0), numLines(0), numPoints(0),
-      refinedBy(REFINE_NEWTON), fittedModel(MODEL_K1), pStd(0), cornerStd(0), k2Std(0), reliable(false)
+      refinedBy(REFINE_NEWTON), fittedModel(MODEL_K1), pStd(0), cornerStd(0), imageStd(0), k2Std(0), reliable(false)
 {
 }
 

@@ -5,6 +5,8 @@
 #include "ceres_refinement_detail.hpp"
 #include "straightness.hpp"
 
+#include <optional>
+
 namespace cv {
 namespace ld {
 namespace detail {
@@ -482,6 +484,80 @@ OneParameterUncertainty oneParameterUncertainty(const std::vector<DetectedLine>&
     return u;
 }
 
+/** What another model @p q does to the picture of model @p m: the photo position that each
+corrected position (under m) of a grid over the frame shows moves by u = q.distort(m.undistort(g))
+- g, and the best similarity (zoom, shift, a small turn: they bend no line, and any framing
+absorbs them) is taken out of u over the grid (overFrame). What is left is read at the grid point
+farthest from m's centre (farthest(): the uncertainty users feel) and as its RMS over the grid (the
+unit of the whole-image error of doc/accuracy.md, which the truth's figures are in). The grid: 9x7
+points over the frame; for a circular fisheye's disc (a searchRadius), whose frame beyond it has no
+picture (and its corners no correction), rings over the disc, the farthest on its edge. */
+class FarCornerResidual
+{
+public:
+    FarCornerResidual(const DivisionModel& m, Size imageSize, double searchRadius)
+    {
+        if (searchRadius > 0)
+        {
+            const Point2d c0 = imageCenter(imageSize);
+            grid.push_back(c0);
+            for (int ring = 1; ring <= 4; ++ring)
+                for (int k = 0; k < 16; ++k)
+                    grid.push_back(c0 + searchRadius * ring / 4.0 *
+                                            Point2d(std::cos(CV_PI * k / 8), std::sin(CV_PI * k / 8)));
+        }
+        else
+            for (int gy = 0; gy <= 6; ++gy)
+                for (int gx = 0; gx <= 8; ++gx)
+                    grid.emplace_back(imageSize.width * gx / 8.0 - 0.5, imageSize.height * gy / 6.0 - 0.5);
+        far = 0;
+        for (size_t g = 0; g < grid.size(); ++g)
+            if (norm(grid[g] - m.center) > norm(grid[far] - m.center))
+                far = g;
+        corrected.resize(grid.size());
+        for (size_t g = 0; g < grid.size(); ++g)
+            corrected[g] = m.undistortPoint(grid[g]);
+        /* The similarity's design matrix A (zoom and turn about the centre, shift) depends on the
+        grid alone, not on q: what is left is the fixed linear map (I - A A^+) of the
+        displacements, made once. */
+        const int rows = (int)grid.size() * 2;
+        Mat A(rows, 4, CV_64F);
+        for (size_t g = 0; g < grid.size(); ++g)
+        {
+            const Point2d c = grid[g] - m.center;
+            const int r = (int)g * 2;
+            A.at<double>(r, 0) = c.x, A.at<double>(r, 1) = -c.y, A.at<double>(r, 2) = 1, A.at<double>(r, 3) = 0;
+            A.at<double>(r + 1, 0) = c.y, A.at<double>(r + 1, 1) = c.x, A.at<double>(r + 1, 2) = 0,
+                                  A.at<double>(r + 1, 3) = 1;
+        }
+        Mat pseudoInverse;
+        invert(A, pseudoInverse, DECOMP_SVD);
+        leftOver = Mat::eye(rows, rows, CV_64F) - A * pseudoInverse;
+    }
+
+    //! the displacements left over the grid, (u_x, u_y) per point, px
+    Mat overFrame(const DivisionModel& q) const
+    {
+        Mat b((int)grid.size() * 2, 1, CV_64F);
+        for (size_t g = 0; g < grid.size(); ++g)
+        {
+            const Point2d src = q.distortPoint(corrected[g]);
+            const Point2d u = std::isfinite(src.x) ? src - grid[g] : Point2d(0, 0);
+            b.at<double>((int)g * 2) = u.x;
+            b.at<double>((int)g * 2 + 1) = u.y;
+        }
+        return leftOver * b;
+    }
+
+    int points() const { return (int)grid.size(); }
+    int farthest() const { return (int)far; }
+
+private:
+    std::vector<Point2d> grid, corrected;
+    size_t far = 0;
+    Mat leftOver;
+};
+
 /** The standard deviations of an extended model's unknowns: the Gauss-Newton covariance
 @p scale H^-1 of the sum S of squared distances, with H its Hessian in the normalised unknowns
 (kappa = k1 R^2, the centre / R, k2 R^4; R = r_max about the model's centre) by central
@@ -555,6 +631,7 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
         out.pStd = inf;
         out.centerStd = hasCentre ? Point2d(inf, inf) : Point2d(0, 0);
         out.k2Std = hasK2 ? inf : 0.0;
+        out.cornerStd = out.imageStd = inf;
         return;
     }
     cov *= scale;
@@ -572,77 +649,24 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
     out.k2Std = sd(3) / (R * R * R * R);
 
     /* What the model's uncertainty does to the picture, with the correlations of its unknowns
-    (k1 and k2, or k1 and the centre, trade for each other along the lines): the photo position
-    that each corrected position of a grid over the frame shows moves by u(x) under a change x of
-    the unknowns; the best similarity (zoom, shift, a small turn: they bend no line) is taken out
-    of u over the grid, and the standard deviation of what is left at the farthest corner, by
-    linear propagation of the covariance, is the figure. */
-    std::vector<Point2d> grid;
-    if (out.searchRadius > 0)
-    {   // a circular fisheye's disc: the frame beyond it has no picture (and its corners no
-        // correction), so rings over the disc, the farthest on its edge
-        const Point2d c0 = imageCenter(out.imageSize);
-        grid.push_back(c0);
-        for (int ring = 1; ring <= 4; ++ring)
-            for (int k = 0; k < 16; ++k)
-                grid.push_back(c0 + out.searchRadius * ring / 4.0 *
-                                        Point2d(std::cos(CV_PI * k / 8), std::sin(CV_PI * k / 8)));
-    }
-    else
-        for (int gy = 0; gy <= 6; ++gy)
-            for (int gx = 0; gx <= 8; ++gx)
-                grid.emplace_back(out.imageSize.width * gx / 8.0 - 0.5, out.imageSize.height * gy / 6.0 - 0.5);
-    size_t far = 0;
-    for (size_t g = 0; g < grid.size(); ++g)
-        if (norm(grid[g] - m.center) > norm(grid[far] - m.center))
-            far = g;
-    std::vector<Point2d> corrected(grid.size());
-    for (size_t g = 0; g < grid.size(); ++g)
-        corrected[g] = m.undistortPoint(grid[g]);
-    /* The similarity's design matrix A (zoom and turn about the centre, shift) depends on the grid
-    alone, not on the change: what is left at the far corner is the fixed linear map
-    (I - A A^+) of the displacements, of which only its two rows are needed, made once. */
-    const int rows = (int)grid.size() * 2;
-    Mat A(rows, 4, CV_64F);
-    for (size_t g = 0; g < grid.size(); ++g)
-    {
-        const Point2d c = grid[g] - m.center;
-        const int r = (int)g * 2;
-        A.at<double>(r, 0) = c.x, A.at<double>(r, 1) = -c.y, A.at<double>(r, 2) = 1, A.at<double>(r, 3) = 0;
-        A.at<double>(r + 1, 0) = c.y, A.at<double>(r + 1, 1) = c.x, A.at<double>(r + 1, 2) = 0, A.at<double>(r + 1, 3) = 1;
-    }
-    Mat pseudoInverse;
-    invert(A, pseudoInverse, DECOMP_SVD);
-    Mat leftAtFar = -A.rowRange((int)far * 2, (int)far * 2 + 2) * pseudoInverse;
-    leftAtFar.at<double>(0, (int)far * 2) += 1;
-    leftAtFar.at<double>(1, (int)far * 2 + 1) += 1;
-    // residual at the far corner after the least-squares similarity, for a change dx
-    auto residual = [&](const double* dx) {
-        const DivisionModel q = modelAt(dx);
-        Mat b(rows, 1, CV_64F);
-        for (size_t g = 0; g < grid.size(); ++g)
-        {
-            const Point2d src = q.distortPoint(corrected[g]);
-            const Point2d u = std::isfinite(src.x) ? src - grid[g] : Point2d(0, 0);
-            b.at<double>((int)g * 2) = u.x;
-            b.at<double>((int)g * 2 + 1) = u.y;
-        }
-        const Mat left = leftAtFar * b;
-        return Point2d(left.at<double>(0), left.at<double>(1));
-    };
-    Mat J(2, n, CV_64F);
+    (k1 and k2, or k1 and the centre, trade for each other along the lines): the displacements
+    left over the frame under a change x of the unknowns (FarCornerResidual), by linear
+    propagation of the covariance, at the farthest corner and as the RMS over the frame. */
+    const FarCornerResidual frame(m, out.imageSize, out.searchRadius);
+    Mat J(frame.points() * 2, n, CV_64F);
     const double e = 1e-4;
     for (int a = 0; a < n; ++a)
     {
         double plus[4] = { 0, 0, 0, 0 }, minus[4] = { 0, 0, 0, 0 };
         plus[freed[a]] = e;
         minus[freed[a]] = -e;
-        const Point2d d = (residual(plus) - residual(minus)) * (1.0 / (2 * e));
-        J.at<double>(0, a) = d.x;
-        J.at<double>(1, a) = d.y;
+        const Mat d = (frame.overFrame(modelAt(plus)) - frame.overFrame(modelAt(minus))) * (1.0 / (2 * e));
+        d.copyTo(J.col(a));
     }
     const Mat V = J * cov * J.t();
-    out.cornerStd = std::sqrt(std::max(0.0, V.at<double>(0, 0) + V.at<double>(1, 1)));
+    const int f = frame.farthest() * 2;
+    out.cornerStd = std::sqrt(std::max(0.0, V.at<double>(f, f) + V.at<double>(f + 1, f + 1)));
+    out.imageStd = std::sqrt(std::max(0.0, trace(V)[0] / frame.points()));
 }
 
 /** The extended model's own noise, agreement and covariance (extendedCovariance): the lines
@@ -862,6 +886,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     const int extendedKind = !mayExtend ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
     const double minGainZ = strongBarrel || photosWithLines >= kSecondTermPhotos ? 0.0 : kSinglePhotoSecondTermZ;
     out.automaticModel = mayExtend;
+    // the uncertainty of the extended model the rule chose, measured for the choice (below)
+    std::optional<Stage3Outcome> extendedMeasured;
     if (extendedKind != MODEL_K1)
     {
         /* The extended models start from the one-parameter rounds' model and lines. Their lines
@@ -926,10 +952,10 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         const double extRMax = radiusAbout(res.model.center);
         const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
         bool keep = true;
+        Stage3Outcome trial = out;
         if (mayExtend && !ranOff)
         {   // kept only where the lines determine it (kMaxExtendedCornerStd)
             refitAt(lines, res.model);
-            Stage3Outcome trial = out;
             trial.chosen = res;
             trial.modelKind = extendedKind;
             trial.rMax = extRMax;
@@ -1039,6 +1065,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
                                               params.maxIterations));
             images = std::move(ext);
+            if (mayExtend)
+                extendedMeasured = trial;
             out.ceres = res;
             out.chosen = res;
             out.modelKind = extendedKind;
@@ -1054,16 +1082,43 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     for (ImageLines& im : images)
         refitAt(im.lines, out.chosen.model);
 
-    // The one-parameter model's uncertainty (oneParameterUncertainty), about the image centre; an
-    // extended model's unknowns get theirs from its own solver.
+    /* The one-parameter model's uncertainty (oneParameterUncertainty), about the image centre; an
+    extended model's unknowns get theirs from its own solver. An extended model the rule chose was
+    measured on these same lines for the choice (the final lines are its lines, refitted at it),
+    so that measurement is the one reported. */
     {
         const std::vector<DetectedLine> all = pooled(images);
         OneParameterUncertainty u = oneParameterUncertainty(all, at, refined.model.k1 * rMax * rMax, correlation);
         out.lineP = std::move(u.lineP);
         out.agreement = u.agreement;
         out.pStd = u.pStd;
-        if (out.modelKind != MODEL_K1)
+        if (out.modelKind != MODEL_K1 && extendedMeasured)
+        {
+            out.agreement = extendedMeasured->agreement;
+            out.pStd = extendedMeasured->pStd;
+            out.centerStd = extendedMeasured->centerStd;
+            out.k2Std = extendedMeasured->k2Std;
+            out.cornerStd = extendedMeasured->cornerStd;
+            out.imageStd = extendedMeasured->imageStd;
+        }
+        else if (out.modelKind != MODEL_K1)
             extendedUncertainty(out, all, correlation);
+        else
+        {   // what one standard deviation of kappa, either way, does over the frame
+            const DivisionModel& m = out.chosen.model;
+            const double kappa = m.k1 * rMax * rMax;
+            const double kappaStd = out.pStd * (1 + kappa) * (1 + kappa);
+            const FarCornerResidual frame(m, size, searchRadius);
+            double worst = 0;
+            for (double sign : { -1.0, 1.0 })
+            {
+                DivisionModel q = m;
+                q.k1 += sign * kappaStd / (rMax * rMax);
+                const Mat left = frame.overFrame(q);
+                worst = std::max(worst, std::sqrt(left.dot(left) / frame.points()));
+            }
+            out.imageStd = std::isfinite(kappaStd) ? worst : std::numeric_limits<double>::infinity();
+        }
     }
     return out;
 }

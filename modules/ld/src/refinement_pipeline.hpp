@@ -112,6 +112,9 @@ struct Stage3Outcome
     //! Extended models: what their uncertainty moves the farthest corner by, px (-1: not computed,
     //! the one-parameter figure of estimate_confidence.cpp applies)
     double cornerStd = -1;
+    //! What the model's uncertainty moves the photo's pixels by, RMS over the frame (the grid of
+    //! FarCornerResidual, refinement_pipeline.cpp), px: the unit of the whole-image error
+    double imageStd = -1;
     Size imageSize;
     double agreement = 1;           //!< sqrt of the reduced chi-square of the lines' own p
     //! the extended model was chosen by the rule for strong barrel lenses (not asked for), or that

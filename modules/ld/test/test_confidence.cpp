@@ -10,12 +10,36 @@
 namespace opencv_test {
 namespace {
 
+/* How far the picture of model @p est is from the picture of @p truth, as imageStd measures it:
+over a 9x7 grid of the frame, the photo position each corrected position (under est) shows moves
+by u = truth.distort(est.undistort(g)) - g; the least-squares similarity (zoom and turn about
+est's centre, shift) is taken out of u, and the RMS of what is left is the figure, px. */
+double frameDeviation(const DivisionModel& est, const DivisionModel& truth, Size size)
+{
+    Mat A(2 * 63, 4, CV_64F), u(2 * 63, 1, CV_64F);
+    int row = 0;
+    for (int gy = 0; gy <= 6; ++gy)
+        for (int gx = 0; gx <= 8; ++gx, row += 2)
+        {
+            const Point2d g(size.width * gx / 8.0 - 0.5, size.height * gy / 6.0 - 0.5);
+            const Point2d d = truth.distortPoint(est.undistortPoint(g)) - g, c = g - est.center;
+            A.at<double>(row, 0) = c.x, A.at<double>(row, 1) = -c.y, A.at<double>(row, 2) = 1, A.at<double>(row, 3) = 0;
+            A.at<double>(row + 1, 0) = c.y, A.at<double>(row + 1, 1) = c.x, A.at<double>(row + 1, 2) = 0,
+                                    A.at<double>(row + 1, 3) = 1;
+            u.at<double>(row) = d.x, u.at<double>(row + 1) = d.y;
+        }
+    Mat similarity;
+    solve(A, u, similarity, DECOMP_SVD);
+    const Mat left = u - A * similarity;
+    return std::sqrt(left.dot(left) / 63);
+}
+
 TEST(Confidence, TrueErrorWithinThreeStandardDeviations)
 {
     // Scenes of every kind, with noise and JPEG, p from mild to strong, some with few lines
     // (segments) and curved distractors: the figure is the share of them whose true error lies
     // within 3 p_std (target: at least 80 %).
-    int inside = 0, total = 0;
+    int inside = 0, total = 0, insideFrame = 0;
     const double ps[] = { 0.15, 0.6, 1.1, 1.7, 2.4 };
     int seed = 11;
     for (int kind : { SCENE_FACADE, SCENE_CHECKERBOARD, SCENE_SEGMENTS })
@@ -30,9 +54,10 @@ TEST(Confidence, TrueErrorWithinThreeStandardDeviations)
             DivisionModel truth;
             const Mat img = renderDistortedScene(sp, truth);
             EstimationReport r;
+            DivisionModel est;
             try
             {
-                estimateDivisionModel(img, EstimationParams(), &r);
+                est = estimateDivisionModel(img, EstimationParams(), &r);
             }
             catch (const cv::Exception&)
             {
@@ -45,10 +70,22 @@ TEST(Confidence, TrueErrorWithinThreeStandardDeviations)
             inside += within;
             if (!within)
                 std::printf("outside 3 sigma: kind %d, p %.2f: estimate %.4f +- %.4f\n", kind, p, r.p, r.pStd);
+            // The same in the picture, for every model the estimate returns: the whole-image
+            // deviation from the truth within 3 imageStd, which is below the corner figure.
+            EXPECT_GT(r.imageStd, 0.0);
+            EXPECT_LT(r.imageStd, r.cornerStd);
+            const double deviation = frameDeviation(est, truth, img.size());
+            const bool withinFrame = deviation <= 3 * r.imageStd;
+            insideFrame += withinFrame;
+            if (!withinFrame)
+                std::printf("outside 3 sigma over the frame: kind %d, p %.2f (%s): %.3f px, image_px %.3f\n", kind, p,
+                            distortionModelName(r.fittedModel).c_str(), deviation, r.imageStd);
         }
     ASSERT_GE(total, 12);
-    std::printf("true error within 3 p_std: %d of %d\n", inside, total);
+    std::printf("true error within 3 p_std: %d of %d; over the frame within 3 image_px: %d\n", inside, total,
+                insideFrame);
     EXPECT_GE(inside, (int)std::ceil(0.8 * total));
+    EXPECT_GE(insideFrame, (int)std::ceil(0.8 * total));
 }
 
 TEST(Confidence, LinesOnlyNearTheCentreAreFlagged)

@@ -86,6 +86,9 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
     CV_PROP_RW int fittedModel;    //!< the DistortionModelKind of the model returned (MODEL_K1 after a fallback)
     CV_PROP_RW double pStd;        //!< standard deviation of p (doc/confidence.md); NaN where p is
     CV_PROP_RW double cornerStd;   //!< what one pStd moves the farthest corner's source pixel by, px
+    //! the same over the frame: RMS over a 9x7 grid (rings over a circular fisheye's disc), px; the
+    //! figure the verdict judges a strong lens's extended model by (doc/confidence.md)
+    CV_PROP_RW double imageStd;
     CV_PROP_RW Point2d centerStd;  //!< standard deviation of the centre (extended models; 0 for k1)
     CV_PROP_RW double k2Std;       //!< standard deviation of k2 (MODEL_K1K2_CENTER, MODEL_K1K2; 0 otherwise)
     CV_PROP_RW EstimationEvidence evidence;
