@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/ld.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -27,7 +28,7 @@ using namespace ld_realgt;
 
 const char* kUsage =
     "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
-    "                    [--one-parameter]\n"
+    "                    [--one-parameter] [--scale S]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -43,6 +44,8 @@ const char* kUsage =
     "  --joint     also one joint estimate (estimateDivisionModelJoint) over those photos\n"
     "  --model M   the model to fit (default k1, the paper's)\n"
     "  --one-parameter  with --model k1, no second term for any lens (ld_correct's --one-parameter)\n"
+    "  --scale S   the same lens in photos resized by S (INTER_AREA to shrink, INTER_CUBIC to grow),\n"
+    "              the truth's camera matrix and corners scaled with them; errors in the new pixels\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 
@@ -53,6 +56,7 @@ struct Options
     bool joint = false;
     int model = ld::MODEL_K1;
     bool oneParameter = false;
+    double scale = 1.0;
 };
 
 bool parse(int argc, char** argv, Options& o)
@@ -86,6 +90,15 @@ bool parse(int argc, char** argv, Options& o)
         }
         else if (a == "--joint")
             o.joint = true;
+        else if (a == "--scale")
+        {
+            const std::string v = value();
+            char* end = nullptr;
+            const double s = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end || !(s > 0) || !std::isfinite(s) || s > 8)
+                throw std::invalid_argument("--scale must be a number in (0, 8], got '" + v + "'");
+            o.scale = s;
+        }
         else if (a == "--one-parameter")
             o.oneParameter = true;
         else if (a == "--model")
@@ -124,6 +137,8 @@ int evaluateSet(const std::string& dir, const Options& o)
     try
     {
         truth = TruthSet::load(dir);
+        if (o.scale != 1.0)
+            truth = truth.scaled(o.scale);
     }
     catch (const std::exception& e)
     {
@@ -152,12 +167,13 @@ int evaluateSet(const std::string& dir, const Options& o)
         if (o.limit && scored >= o.limit)
             break;
         ++scored;
-        const Mat img = imread(truth.folder + "/" + photo.file, IMREAD_UNCHANGED);
-        if (img.empty())
+        const Mat raw = imread(truth.folder + "/" + photo.file, IMREAD_UNCHANGED);
+        if (raw.empty())
         {
             std::fprintf(stderr, "ld_eval_real: %s/%s cannot be read\n", truth.folder.c_str(), photo.file.c_str());
             return 1;
         }
+        const Mat img = truth.scaledPhoto(raw);
         images.push_back(img);
         ld::EstimationReport report;
         try

@@ -2,6 +2,7 @@
 #include "realgt_eval.hpp"
 
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -266,6 +267,34 @@ std::vector<Point2d> TruthSet::undistort(const std::vector<Point2d>& pts) const
     else
         undistortPoints(src, dst, Km, Mat(dist), noArray(), Km, crit);
     dst.reshape(2, (int)pts.size()).copyTo(out);
+    return out;
+}
+
+TruthSet TruthSet::scaled(double scale) const
+{
+    if (!(scale > 0) || !std::isfinite(scale))
+        throw std::invalid_argument("the scale must be a positive number");
+    TruthSet out = *this;
+    out.imageSize = Size(std::max(1, (int)std::lround(imageSize.width * scale)),
+                         std::max(1, (int)std::lround(imageSize.height * scale)));
+    const double sx = (double)out.imageSize.width / imageSize.width, sy = (double)out.imageSize.height / imageSize.height;
+    out.K(0, 0) *= sx;
+    out.K(0, 1) *= sx;
+    out.K(1, 1) *= sy;
+    out.K(0, 2) = (K(0, 2) + 0.5) * sx - 0.5;
+    out.K(1, 2) = (K(1, 2) + 0.5) * sy - 0.5;
+    for (Photo& p : out.photos)
+        for (Point2d& c : p.corners)
+            c = Point2d((c.x + 0.5) * sx - 0.5, (c.y + 0.5) * sy - 0.5);
+    return out;
+}
+
+Mat TruthSet::scaledPhoto(const Mat& photo) const
+{
+    if (photo.size() == imageSize)
+        return photo;
+    Mat out;
+    resize(photo, out, imageSize, 0, 0, photo.cols > imageSize.width ? INTER_AREA : INTER_CUBIC);
     return out;
 }
 

@@ -43,6 +43,13 @@ struct TruthSet
     //! The truth's projection of rays, given as normalised undistorted coordinates (x/z, y/z), to
     //! pixel positions: the inverse of undistort up to K.
     std::vector<cv::Point2d> project(const std::vector<cv::Point2d>& rays) const;
+    /** The same camera in photos resized by @p scale (> 0): the size rounded, K and the corners
+    scaled per axis by the new size over the old (pixel centres at integers, so a coordinate c
+    becomes (c + 0.5) s - 0.5), the distortion coefficients unchanged. Resize the photos to
+    imageSize to go with it (scaledPhoto). */
+    TruthSet scaled(double scale) const;
+    //! @p photo resized to imageSize: INTER_AREA when it shrinks, INTER_CUBIC when it grows.
+    cv::Mat scaledPhoto(const cv::Mat& photo) const;
 };
 
 /** The whole-image model error of README figure 1 for one model.

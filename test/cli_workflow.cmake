@@ -98,6 +98,11 @@ ld_cli_test(batch_bad_quality ARGS --rc 2 --stderr "quality" -- ${CORRECT} ${IN}
 ld_cli_test(batch_format_disagrees ARGS --rc 2 --stderr "disagree" -- ${CORRECT} ${IN}/cam_0.png -o ${W}/x.png --format jpg)
 ld_cli_test(batch_empty_suffix ARGS --rc 2 --stderr "over its input" -- ${CORRECT} ${IN}/cam_0.png --suffix=)
 
+if(TARGET ld_eval_real)
+  ld_cli_test(eval_real_bad_scale ARGS --rc 2 --stderr "^ld_eval_real: --scale must be a number in .0, 8., got 'x'"
+    -- $<TARGET_FILE:ld_eval_real> ${IN} --scale x)
+endif()
+
 # ---- programs that behave: --version, ld_video checks its output first, no back-end chatter -------
 foreach(prog ld_correct ld_video ld_eval_real)
   if(TARGET ${prog})

@@ -302,7 +302,7 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
 }
 
 /* The same lenses in small photos: every photo at half size (INTER_AREA), the truth's camera matrix
-scaled with it (pixel centres at integers: c' = (c + 0.5) / 2 - 0.5). A small image's score curve
+scaled with it (TruthSet::scaled: pixel centres at integers, c' = (c + 0.5) / 2 - 0.5). A small image's score curve
 is flatter than its lines, and its peak can lie far from where they are straightest (fisheye640's
 11-00-57 at 320x320: peak 2.0, its lines 3.9); stage 3 then starts again from there
 (detail::restartAfterRunaway) instead of saying "no lines found" on a photo of a chessboard. */
@@ -315,21 +315,16 @@ TEST(RealLenses, HalfSizePhotosHaveLines)
         {
             GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << name << ": real-lens accuracy skipped";
         }
-        TruthSet half = TruthSet::load(dir);
-        half.imageSize = Size(half.imageSize.width / 2, half.imageSize.height / 2);
-        half.K(0, 0) /= 2;
-        half.K(1, 1) /= 2;
-        half.K(0, 2) = (half.K(0, 2) + 0.5) / 2 - 0.5;
-        half.K(1, 2) = (half.K(1, 2) + 0.5) / 2 - 0.5;
+        const TruthSet half = TruthSet::load(dir).scaled(0.5);
         const double floor = divisionFloor(half).error.rmsPx;
         std::vector<double> errors;
         for (const Photo& p : half.photos)
         {
             if (!p.used)
                 continue;
-            Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED), small;
+            const Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
             ASSERT_FALSE(img.empty()) << p.file;
-            resize(img, small, half.imageSize, 0, 0, INTER_AREA);
+            const Mat small = half.scaledPhoto(img);
             ld::EstimationReport r;
             try
             {
@@ -384,6 +379,36 @@ TEST(RealLenses, TruthFiguresAreTheReadmes)
     const TruthSet t = TruthSet::load(dir);
     EXPECT_NEAR(divisionFloor(t).error.rmsPx, 0.71, 0.05);
     EXPECT_NEAR(wholeImageError(t, ld::DivisionModel(0, ld::imageCenter(t.imageSize))).rmsPx, 35.5, 1.0);
+}
+
+TEST(RealLenses, AScaledTruthIsTheSameLensInLargerPixels)
+{
+    /* ld_eval_real --scale: the same camera in photos twice the size. Figures measured in pixels
+    double (the no-correction error, a raw row's curvature); the floor is a fit over kappa, which
+    does not depend on the size, so it doubles too; the lens's kappa is the same. */
+    LD_REALGT_SET(dir, "gopro_hero3");
+    const TruthSet t = TruthSet::load(dir), big = t.scaled(2.0);
+    EXPECT_EQ(big.imageSize, Size(2000, 1500));
+    EXPECT_NEAR(big.K(0, 2), 2 * t.K(0, 2) + 0.5, 1e-9);
+    EXPECT_NEAR(big.K(1, 1), 2 * t.K(1, 1), 1e-9);
+    const auto none = [](const TruthSet& s) {
+        return wholeImageError(s, ld::DivisionModel(0, ld::imageCenter(s.imageSize))).rmsPx;
+    };
+    EXPECT_NEAR(none(big), 2 * none(t), 0.01 * none(t));
+    const Floor f1 = divisionFloor(t), f2 = divisionFloor(big);
+    EXPECT_NEAR(f2.error.rmsPx, 2 * f1.error.rmsPx, 0.03 * f1.error.rmsPx);
+    const auto kappa = [](const Floor& f, Size s) { return f.model.k1 * std::pow(ld::maxRadius(s, f.model.center), 2); };
+    EXPECT_NEAR(kappa(f2, big.imageSize), kappa(f1, t.imageSize), 0.005);
+    const Photo& p = t.photos.front();
+    const double rawRow = patternStraightness(p, ld::DivisionModel()).rawRms;
+    ASSERT_GT(rawRow, 1.0);
+    EXPECT_NEAR(patternStraightness(big.photos.front(), ld::DivisionModel()).rawRms, 2 * rawRow, 1e-6 * rawRow);
+    // and the photos go with it
+    const Mat photo = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
+    ASSERT_FALSE(photo.empty());
+    EXPECT_EQ(big.scaledPhoto(photo).size(), big.imageSize);
+    EXPECT_EQ(t.scaled(0.5).scaledPhoto(photo).size(), Size(500, 375));
+    EXPECT_THROW(t.scaled(0), std::invalid_argument);
 }
 
 } // namespace
