@@ -492,10 +492,10 @@ farthest from m's centre (farthest(): the uncertainty users feel) and as its RMS
 unit of the whole-image error of doc/accuracy.md, which the truth's figures are in). The grid: 9x7
 points over the frame; for a circular fisheye's disc (a searchRadius), whose frame beyond it has no
 picture (and its corners no correction), rings over the disc, the farthest on its edge. */
-class FarCornerResidual
+class FrameDisplacement
 {
 public:
-    FarCornerResidual(const DivisionModel& m, Size imageSize, double searchRadius)
+    FrameDisplacement(const DivisionModel& m, Size imageSize, double searchRadius)
     {
         if (searchRadius > 0)
         {
@@ -650,9 +650,9 @@ void extendedCovariance(Stage3Outcome& out, const std::vector<DetectedLine>& lin
 
     /* What the model's uncertainty does to the picture, with the correlations of its unknowns
     (k1 and k2, or k1 and the centre, trade for each other along the lines): the displacements
-    left over the frame under a change x of the unknowns (FarCornerResidual), by linear
+    left over the frame under a change x of the unknowns (FrameDisplacement), by linear
     propagation of the covariance, at the farthest corner and as the RMS over the frame. */
-    const FarCornerResidual frame(m, out.imageSize, out.searchRadius);
+    const FrameDisplacement frame(m, out.imageSize, out.searchRadius);
     Mat J(frame.points() * 2, n, CV_64F);
     const double e = 1e-4;
     for (int a = 0; a < n; ++a)
@@ -1108,7 +1108,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             const DivisionModel& m = out.chosen.model;
             const double kappa = m.k1 * rMax * rMax;
             const double kappaStd = out.pStd * (1 + kappa) * (1 + kappa);
-            const FarCornerResidual frame(m, size, searchRadius);
+            const FrameDisplacement frame(m, size, searchRadius);
             double worst = 0;
             for (double sign : { -1.0, 1.0 })
             {

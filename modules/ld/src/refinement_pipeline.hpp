@@ -113,7 +113,7 @@ struct Stage3Outcome
     //! the one-parameter figure of estimate_confidence.cpp applies)
     double cornerStd = -1;
     //! What the model's uncertainty moves the photo's pixels by, RMS over the frame (the grid of
-    //! FarCornerResidual, refinement_pipeline.cpp), px: the unit of the whole-image error
+    //! FrameDisplacement, refinement_pipeline.cpp), px: the unit of the whole-image error
     double imageStd = -1;
     Size imageSize;
     double agreement = 1;           //!< sqrt of the reduced chi-square of the lines' own p
