@@ -150,6 +150,7 @@ Options parseCommandLine(int argc, char** argv)
         if (name == "fast-search") { o.params.fastSearch = true; continue; }
         if (name == "exhaustive-search") { o.params.fastSearch = false; continue; }
         if (name == "pixel-edges") { o.params.subpixelEdges = false; continue; }
+        if (name == "full-resolution") { o.params.reduceLargeImages = false; continue; }
         if (name == "one-parameter") { o.params.extendStrongLenses = false; continue; }
         if (name == "fov")
         {

@@ -148,6 +148,8 @@ void writeResultJson(JsonWriter& j, const InputResult& r)
         // fisheye's, or the frame's inscribed disc for a full-frame fisheye beyond the reach of p)
         j.key("search_radius").value(rep.searchRadius);
         j.key("at_range_end").value(ev.atRangeEnd);
+        // the size the estimate worked at (a large photo is halved: working_scale.cpp)
+        j.key("working_size").beginArray().value(rep.workingSize.width).value(rep.workingSize.height).endArray();
         j.endObject();
         j.key("reliable").value(rep.reliable);
         j.key("warnings").beginArray();

@@ -347,6 +347,48 @@ TEST(RealLenses, HalfSizePhotosHaveLines)
     }
 }
 
+/* The same lenses in photos twice the size (cubic, the truth scaled with them): estimated at the
+method's size (working_scale.cpp), they meet the issue's median target in pixels of the larger
+frame, which the estimate at full size did not (the action camera 3.62 px for a target of 2.90:
+doc/accuracy.md). */
+TEST(RealLenses, TwiceTheSizeMeetsTheMedianTarget)
+{
+    for (const char* name : { "gopro_hero3", "fisheye640" })
+    {
+        const std::string dir = setFolder(name);
+        if (dir.empty())
+        {
+            GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << name << ": real-lens accuracy skipped";
+        }
+        const TruthSet big = TruthSet::load(dir).scaled(2.0);
+        const double floor = divisionFloor(big).error.rmsPx;
+        std::vector<double> errors;
+        for (const Photo& p : big.photos)
+        {
+            if (!p.used)
+                continue;
+            const Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
+            ASSERT_FALSE(img.empty()) << p.file;
+            ld::EstimationReport r;
+            try
+            {
+                errors.push_back(
+                    wholeImageError(big, ld::estimateDivisionModel(big.scaledPhoto(img), ld::EstimationParams(), &r))
+                        .rmsPx);
+                EXPECT_EQ(r.imageSize, big.imageSize);
+            }
+            catch (const cv::Exception& e)
+            {
+                ADD_FAILURE() << name << " " << p.file << " at twice the size: " << e.err;
+            }
+        }
+        ASSERT_FALSE(errors.empty());
+        std::printf("%s at twice the size: %zu photos, median %.2f px, worst %.2f px, floor %.2f\n", name,
+                    errors.size(), median(errors), *std::max_element(errors.begin(), errors.end()), floor);
+        EXPECT_LE(median(errors), std::max(2 * floor, floor + 0.5)) << name;
+    }
+}
+
 TEST(RealLenses, VerdictAgainstTruth)
 {
     // The target for the verdict, over every photo of the sets with visible distortion: no

@@ -86,6 +86,8 @@ void storeReport(ld_report* out, const cv::ld::EstimationReport& r, const cv::ld
     v.image_circle_radius = r.imageCircleRadius;
     v.search_radius = r.searchRadius;
     v.image_px = r.imageStd;
+    v.working_width = r.workingSize.width;
+    v.working_height = r.workingSize.height;
     v.time_edges_ms = r.timings.edges;
     v.time_hough_ms = r.timings.hough;
     v.time_association_ms = r.timings.association;

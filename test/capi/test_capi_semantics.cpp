@@ -92,6 +92,8 @@ void expectSameEstimate(const cv::Mat& img, const ld_params& cp, const cv::ld::E
     EXPECT_EQ(rep.p_std, ref.pStd);
     EXPECT_EQ(rep.corner_px, ref.cornerStd);
     EXPECT_EQ(rep.image_px, ref.imageStd);
+    EXPECT_EQ(rep.working_width, ref.workingSize.width);
+    EXPECT_EQ(rep.working_height, ref.workingSize.height);
     EXPECT_GT(rep.image_px, 0.0);
     EXPECT_EQ(rep.reach, ref.evidence.reach);
     EXPECT_EQ(rep.line_agreement, ref.evidence.lineAgreement);

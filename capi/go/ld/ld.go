@@ -190,6 +190,8 @@ type Params struct {
 	CannyLow      float64 `ld:"canny_low"`
 	CannyHigh     float64 `ld:"canny_high"`
 	SubpixelEdges bool    `ld:"subpixel_edges"`
+	// a photo with a diagonal over 1621 px estimated halved (the method's pixel constants)
+	ReduceLargeImages bool `ld:"reduce_large_images"`
 	// stage 2: improved Hough transform
 	MaxDistance    float64 `ld:"max_distance"`
 	MaxAngle       float64 `ld:"max_angle"`
@@ -236,8 +238,8 @@ func DefaultParams() Params {
 		}
 		defaults = Params{
 			CannySigma: float64(c.canny_sigma), CannyLow: float64(c.canny_low), CannyHigh: float64(c.canny_high),
-			SubpixelEdges: c.subpixel_edges != 0,
-			MaxDistance:   float64(c.max_distance), MaxAngle: float64(c.max_angle), MaxLines: int(c.max_lines),
+			SubpixelEdges: c.subpixel_edges != 0, ReduceLargeImages: c.reduce_large_images != 0,
+			MaxDistance: float64(c.max_distance), MaxAngle: float64(c.max_angle), MaxLines: int(c.max_lines),
 			AngleStep: float64(c.angle_step), DistanceStep: float64(c.distance_step),
 			PMin: float64(c.p_min), PMax: float64(c.p_max), PStep: float64(c.p_step), MinLength: int(c.min_length),
 			MinAngleSep: float64(c.min_angle_sep), MinDistanceSep: float64(c.min_distance_sep),
@@ -255,6 +257,7 @@ func (p *Params) toC() C.ld_params {
 	c.struct_size = C.size_t(unsafe.Sizeof(c))
 	c.canny_sigma, c.canny_low, c.canny_high = C.double(p.CannySigma), C.double(p.CannyLow), C.double(p.CannyHigh)
 	c.subpixel_edges = cBool(p.SubpixelEdges)
+	c.reduce_large_images = cBool(p.ReduceLargeImages)
 	c.max_distance, c.max_angle, c.max_lines = C.double(p.MaxDistance), C.double(p.MaxAngle), C.int(p.MaxLines)
 	c.angle_step, c.distance_step = C.double(p.AngleStep), C.double(p.DistanceStep)
 	c.p_min, c.p_max, c.p_step, c.min_length = C.double(p.PMin), C.double(p.PMax), C.double(p.PStep), C.int(p.MinLength)
@@ -385,6 +388,9 @@ type Report struct {
 	// ImagePx: what one standard deviation of the model moves the photo's pixels by, RMS over the
 	// frame (px); a strong lens's extended model is judged by it.
 	ImagePx float64
+	// WorkingWidth, WorkingHeight: the size the estimate worked at, the photo's or a large photo
+	// halved (ReduceLargeImages); every figure in px is the photo's.
+	WorkingWidth, WorkingHeight int
 }
 
 // Line is a detected line: cos(Angle) x + sin(Angle) y + Distance = 0 in corrected coordinates
@@ -454,6 +460,7 @@ func copyResult(res *C.ld_result) (*Result, error) {
 		CenterStdX: float64(r.center_std_x), CenterStdY: float64(r.center_std_y), K2Std: float64(r.k2_std),
 		Kappa: float64(r.kappa), KappaStd: float64(r.kappa_std), ImageCircleRadius: float64(r.image_circle_radius),
 		SearchRadius: float64(r.search_radius), ImagePx: float64(r.image_px),
+		WorkingWidth: int(r.working_width), WorkingHeight: int(r.working_height),
 	}
 	var n C.size_t
 	if err := call(func() C.ld_status { return C.ld_result_line_count(res, &n) }); err != nil {

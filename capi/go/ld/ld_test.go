@@ -45,7 +45,8 @@ func TestVersionAndDefaults(t *testing.T) {
 	if d.CannySigma != 2 || d.CannyLow != 0.7 || d.CannyHigh != 0.8 || d.MaxDistance != 3 || d.MaxAngle != 2 ||
 		d.MaxLines != 30 || d.AngleStep != 0.1 || d.DistanceStep != 1 || d.PMin != 0 || d.PMax != 3 ||
 		d.PStep != 0.1 || d.MinLength != 5 || d.MinAngleSep != 2 || d.MinDistanceSep != 20 || !d.FastSearch ||
-		!d.SubpixelEdges || d.NewtonTolerance != 1e-8 || d.RefineTolerance != 1e-8 || !d.ExtendStrongLenses {
+		!d.SubpixelEdges || d.NewtonTolerance != 1e-8 || d.RefineTolerance != 1e-8 || !d.ExtendStrongLenses ||
+		!d.ReduceLargeImages {
 		t.Fatalf("defaults are not the paper's: %+v", d)
 	}
 }

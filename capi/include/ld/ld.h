@@ -203,6 +203,11 @@ typedef struct ld_params {
                                        the lines determine it and it predicts held-out lines
                                        (photos) better, in one photo significantly so (1; needs
                                        Ceres); 0: the one-parameter model for every lens (paper) */
+    /* Appended after extend_strong_lenses (ABI rule 2). */
+    int reduce_large_images;      /**< 1: a photo whose diagonal exceeds 1621 px is estimated
+                                       halved (by 2, 4, ...) until it does not, the model and the
+                                       report in the photo's pixels; the pixel parameters are then
+                                       in the reduced photo's pixels (1); 0: at full size */
 } ld_params;
 
 /** Sets every field of *params to its default. params->struct_size must be set first:
@@ -282,6 +287,10 @@ typedef struct ld_report {
     double image_px;             /**< what one standard deviation of the model moves the photo's pixels
                                       by, RMS over the frame, px (zoom removed); a strong lens's extended
                                       model is judged by it (doc/confidence.md) */
+    /* Appended (ABI rule 2). */
+    int working_width;           /**< the size the estimate worked at: the photo's, or a photo whose */
+    int working_height;          /**< diagonal exceeds 1621 px halved until it does not
+                                      (reduce_large_images); every figure in px is the photo's */
 } ld_report;
 
 /** Opaque, immutable outcome of an estimate: the report, the lines and their points, the Hough

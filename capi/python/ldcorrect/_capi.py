@@ -58,6 +58,8 @@ class Params(ctypes.Structure):
         ("refine_tolerance", c_double),
         # appended after refine_tolerance (ABI rule 2)
         ("extend_strong_lenses", c_int),
+        # appended after extend_strong_lenses (ABI rule 2)
+        ("reduce_large_images", c_int),
     ]
 
 
@@ -138,6 +140,9 @@ class Report(ctypes.Structure):
         ("search_radius", c_double),
         # appended
         ("image_px", c_double),
+        # appended
+        ("working_width", c_int),
+        ("working_height", c_int),
     ]
 
 

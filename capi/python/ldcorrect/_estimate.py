@@ -65,6 +65,9 @@ class Report:
     image_circle_radius: float  #: a circular fisheye's image circle, px (0: none)
     search_radius: float      #: the radius p0 and the Hough curve's p are about
     image_px: float           #: what one standard deviation moves the pixels by, RMS over the frame
+    #: the size the estimate worked at: the photo's, or a large photo halved (reduce_large_images)
+    working_width: int
+    working_height: int
 
     @staticmethod
     def _from_c(r: _capi.Report) -> "Report":

@@ -99,6 +99,7 @@ class Params:
     subpixel_edges: bool
     refine_tolerance: float
     extend_strong_lenses: bool
+    reduce_large_images: bool
 
     def __init__(self, **overrides: Any) -> None:
         c = _capi.new(_capi.Params)
@@ -132,7 +133,7 @@ class Params:
 
 _PARAM_KINDS = dict(_capi.Params._fields_)
 _PARAM_ENUMS = {"refine_method": RefineMethod, "model": ModelKind}
-_PARAM_BOOLS = ("fast_search", "subpixel_edges", "extend_strong_lenses")
+_PARAM_BOOLS = ("fast_search", "subpixel_edges", "extend_strong_lenses", "reduce_large_images")
 
 
 @dataclass(frozen=True)

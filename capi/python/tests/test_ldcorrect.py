@@ -33,7 +33,7 @@ def test_params_defaults_are_the_papers(ld):
     assert (p.p_min, p.p_max, p.p_step, p.min_length) == (0.0, 3.0, 0.1, 5)
     assert (p.min_angle_sep, p.min_distance_sep, p.fast_search) == (2.0, 20.0, True)
     assert (p.refine_method, p.model, p.extend_strong_lenses) == (ld.REFINE_NEWTON, ld.MODEL_K1, True)
-    assert (p.subpixel_edges, p.refine_tolerance) == (True, 1e-8)
+    assert (p.subpixel_edges, p.refine_tolerance, p.reduce_large_images) == (True, 1e-8, True)
     assert ld.Params(p_max=2.0).p_max == 2.0
     assert ld.Params(p_max=2.0) != p
 

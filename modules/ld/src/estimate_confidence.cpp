@@ -25,7 +25,9 @@ const double kFarFraction = 0.5;
 
 /** The model is uncertain when one standard deviation of it moves the corner by more than this
 many pixels: its 3-sigma band at the corner is then wider than 3 px, more than the residual
-curvature any user accepts from a correction. */
+curvature any user accepts from a correction. It is a pixel of the size the estimate worked at
+(working_scale.cpp): a photo of the same scene at twice that size is judged by 2 px of its own, as
+the whole-image error of a correction and its floor double with the pixels. */
 const double kMaxCornerStd = 1.0;
 
 //! The region a lens's centre may lie in, as a fraction of r_max about the image centre (the
@@ -161,7 +163,8 @@ String inscribedDiscNote(const EstimationReport& report, const DivisionModel& mo
     return note;
 }
 
-void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params)
+void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params,
+                double workingPixel)
 {
     const RefinementResult& chosen = out.chosen;
     report.newton = out.newton;
@@ -262,7 +265,7 @@ void fillReport(EstimationReport& report, const Stage3Outcome& out, const Estima
         reasons.push_back(format("the %s model's centre is not determined by these lines (standard deviation %.0f px): "
                                  "use --model k1, or add photos with --joint",
                                  distortionModelName(out.modelKind).c_str(), centreSd));
-    if (!(report.cornerStd <= kMaxCornerStd))
+    if (!(report.cornerStd <= kMaxCornerStd * workingPixel))
         reasons.push_back(format("the model is uncertain: one standard deviation of p (%.3g) %s%s; add photos with "
                                  "--joint",
                                  out.pStd,

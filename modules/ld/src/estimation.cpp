@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "improved_hough.hpp"
 #include "refinement_pipeline.hpp"
+#include "working_scale.hpp"
 #include "ld_config.hpp"
 
 namespace cv {
@@ -28,19 +29,23 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     std::vector<float> orientations;
     double t = detail::nowMs();
     // An 8- or 16-bit picture stored as float is read as that picture, here and by the frame tests.
-    const Mat picture = detail::pictureLevels(image);
+    // A large photo is estimated halved (working_scale.cpp); everything up to the report is in
+    // the pixels of that working size.
+    const detail::WorkingScale scale(image.size(), params.reduceLargeImages);
+    const Mat picture = scale.reduce(detail::pictureLevels(image));
     detectOrientedEdges(picture, points, orientations, params.cannySigma, params.cannyLow, params.cannyHigh, noArray(),
                         params.subpixelEdges);
     detail::dropFrameEdges(picture, points, orientations, params.cannySigma, params.maxAngle);
-    const Size size = image.size();
-    report.imageSize = size;
+    const Size size = picture.size();
     const Point2d center = imageCenter(size);
-    report.rMax = maxRadius(size, center);
+    report.imageSize = scale.frameSize();
+    report.workingSize = size;
+    report.rMax = maxRadius(report.imageSize, imageCenter(report.imageSize));
     // A circular fisheye: the picture ends on its image circle. The estimate keeps the edge points
     // of the disc of kImageCircleDisc of it and measures p about the disc's radius, where the lens
     // has a p even when its singular circle lies inside the frame (frame_edges.cpp says why).
     const double circle = detail::imageCircleRadius(picture, params.cannySigma);
-    report.imageCircleRadius = circle;
+    report.imageCircleRadius = circle * scale.factor();
     report.timings.edges = detail::nowMs() - t;
     if (points.empty())
         detail::throwNoLinesFound("the image has no edges (is it uniform?)");
@@ -200,18 +205,21 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
         a = attempt(searchRadius, points, orientations);
     }
     report.numEdgePoints = a.numEdgePoints;
-    report.searchRadius = searchRadius > 0 ? searchRadius : report.rMax;
     report.p0 = a.hough.p0;
     report.pValues = a.hough.pValues;
     report.houghScores = a.hough.scores;
-    const detail::Stage3Outcome& out = a.out;
+    detail::Stage3Outcome& out = a.out;
+    scale.toFrame(out);
     report.lines = std::move(a.lines);
+    scale.toFrame(report.lines);
     report.evidence.peakProminence = detail::peakProminence(a.hough.scores, a.hough.coarseScores);
-    detail::fillReport(report, out, a.stage3Params);
+    detail::fillReport(report, out, a.stage3Params, scale.factor());
     if (circle > 0)
         report.warnings.push_back(detail::imageCircleNote(report, out.chosen.model));
     else if (searchRadius > 0)
         report.warnings.push_back(detail::inscribedDiscNote(report, out.chosen.model));
+    if (scale.reduced())
+        report.warnings.push_back(scale.note());
     report.timings.total = detail::nowMs() - tStart;
     return out.chosen.model;
 }

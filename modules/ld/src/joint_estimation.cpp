@@ -3,6 +3,7 @@
 #include "precomp.hpp"
 #include "improved_hough.hpp"
 #include "refinement_pipeline.hpp"
+#include "working_scale.hpp"
 
 #include <memory>
 
@@ -68,22 +69,29 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     EstimationReport& joint = report.joint;
     report.images.resize(n);
 
-    const Size size = images[0].size();
+    // Large photos are estimated halved (working_scale.cpp), as one photo is: everything up to
+    // the report is in the pixels of that working size.
+    const detail::WorkingScale scale(images[0].size(), params.reduceLargeImages);
+    const Size size = scale.workingSize();
     const Point2d center = imageCenter(size);
     const double rMax = maxRadius(size, center);
-    joint.imageSize = size;
-    joint.rMax = rMax;
+    const Size frame = scale.frameSize();
+    const double frameRMax = maxRadius(frame, imageCenter(frame));
+    joint.imageSize = frame;
+    joint.workingSize = size;
+    joint.rMax = frameRMax;
 
     // Stage 1, and the Hough curve of each image.
     std::vector<ImageData> data(n);
     for (size_t i = 0; i < n; ++i)
     {
         EstimationReport& r = report.images[i];
-        r.imageSize = size;
-        r.rMax = rMax;
+        r.imageSize = frame;
+        r.workingSize = size;
+        r.rMax = frameRMax;
         double t = detail::nowMs();
         // An 8- or 16-bit picture stored as float is read as that picture (estimation.cpp).
-        const Mat picture = detail::pictureLevels(images[i]);
+        const Mat picture = scale.reduce(detail::pictureLevels(images[i]));
         try
         {
             detectOrientedEdges(picture, data[i].points, data[i].orientations, params.cannySigma, params.cannyLow,
@@ -356,31 +364,37 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         out = attempt(searchRadius);
     }
     out.imageCircleRadius = circle;
-    const DivisionModel& model = out.chosen.model;
     const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
+    const double pixelArea = scale.factor() * scale.factor(); // E in px^2 of the photo
     for (size_t i = 0; i < n; ++i)
     {
         EstimationReport& r = report.images[i];
+        r.p = out.chosen.p;
+        r.numLines = (int)lines[i].lines.size();
+        r.linesFound = r.numLines > 0;
+        r.error0 = r.linesFound ? pixelArea * straightnessError(lines[i].lines, model0) : 0.0;
+        r.error = r.linesFound ? pixelArea * straightnessError(lines[i].lines, out.chosen.model) : 0.0;
+        scale.toFrame(lines[i].lines);
         for (const DetectedLine& l : lines[i].lines)
         {
             r.numPoints += (int)l.points.size();
             joint.lines.push_back(l);
             report.lineImage.push_back((int)i);
         }
-        r.p = out.chosen.p;
-        r.k1 = model.k1;
-        r.numLines = (int)lines[i].lines.size();
-        r.linesFound = r.numLines > 0;
-        r.error0 = r.linesFound ? straightnessError(lines[i].lines, model0) : 0.0;
-        r.error = r.linesFound ? straightnessError(lines[i].lines, model) : 0.0;
         r.lines = std::move(lines[i].lines);
     }
+    scale.toFrame(out);
+    const DivisionModel& model = out.chosen.model;
+    for (EstimationReport& r : report.images)
+        r.k1 = model.k1;
     joint.evidence.peakProminence = prominence;
-    detail::fillReport(joint, out, stage3Params);
+    detail::fillReport(joint, out, stage3Params, scale.factor());
     if (circle > 0)
         joint.warnings.push_back(detail::imageCircleNote(joint, model));
     else if (searchRadius > 0)
         joint.warnings.push_back(detail::inscribedDiscNote(joint, model));
+    if (scale.reduced())
+        joint.warnings.push_back(scale.note());
     for (EstimationReport& r : report.images)
     {   // the frame's figures, as the joint report has them (p NaN where the lens has none)
         r.p = joint.p;

@@ -41,6 +41,9 @@
       "high Canny threshold, percentile of |gradient|") \
     X(EDGES, BOOL, subpixelEdges, "pixel-edges", subpixel_edges, 1, 0, 1, CLOSED, "", \
       "sub-pixel edge points, not pixel centres (paper)") \
+    /* working_scale.cpp: the method's constants are in pixels of a photo of about a megapixel */ \
+    X(EDGES, BOOL, reduceLargeImages, "full-resolution", reduce_large_images, 1, 0, 1, CLOSED, "", \
+      "estimate a large photo halved (diagonal <= 1621)") \
     /* ---- stage 2: improved Hough transform (Table 3) ---- */ \
     X(HOUGH, DOUBLE, maxDistance, "max-distance", max_distance, 3.0, 1e-3, 1000.0, CLOSED, "", \
       "max point-to-line distance max_d (px)") \

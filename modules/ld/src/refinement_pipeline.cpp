@@ -1054,10 +1054,12 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         else if (ranOff)
         {
             out.warnings.push_back(format(
-                "the %s model could not be fitted to these lines (its centre went %.0f px from the image centre%s): "
+                "the %s model could not be fitted to these lines (its centre went %.0f %% of r_max from the image "
+                "centre%s): "
                 "the model is the one-parameter model about the image centre; add photos with --joint, or use "
                 "--model k1",
-                name.c_str(), shift * rMax, res.model.isOneToOne(extRMax) ? "" : " and it would fold the image"));
+                // a share of r_max, not pixels: the same at the working size and the photo's (working_scale.cpp)
+                name.c_str(), 100 * shift, res.model.isOneToOne(extRMax) ? "" : " and it would fold the image"));
         }
         else
         {

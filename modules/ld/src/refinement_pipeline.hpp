@@ -167,8 +167,11 @@ double restartAfterRunaway(const Stage3Outcome& out, const std::vector<double>& 
 solver and model produced it), its uncertainty, the evidence and the verdict (estimate_confidence.cpp).
 report.lines (final), p0, pValues, houghScores and imageSize must already be set, and
 report.evidence.peakProminence, when the caller knows the curve better than houghScores shows it
-(the coarse pass), else -1. */
-void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params);
+(the coarse pass), else -1. @p out is in the photo's pixels; @p workingPixel is how many of them
+one pixel of the size the estimate worked at spans (WorkingScale::factor, working_scale.cpp): the
+verdict's bound in pixels is one of those. */
+void fillReport(EstimationReport& report, const Stage3Outcome& out, const EstimationParams& params,
+                double workingPixel = 1.0);
 
 /** The note an estimate of a circular fisheye carries: the image circle found, the disc used,
 kappa, and where the model's singular circle lies (inside the frame: no p, the correction is

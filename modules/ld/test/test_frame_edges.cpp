@@ -174,7 +174,12 @@ TEST(FrameEdges, InterlacedAndBlockyFramesKeepTheirP)
     /* A CCTV frame: the two fields of an interlaced camera a few pixels apart (a pan), then heavy
     JPEG. The combing teeth line up along each row and the 8 x 8 block borders along the grid, all
     straight at p = 0; neither may stand in for the scene's lines (Canny's smoothing over
-    2 sigma = 4 rows merges the fields, and block borders are too weak and short to be voted). */
+    2 sigma = 4 rows merges the fields, and block borders are too weak and short to be voted).
+    The frame is estimated at 960x540 (working_scale.cpp), where a working row is the mean of one
+    row of each field; at p = 0.8 that costs some precision: over seven scenes at JPEG quality 12,
+    90 and 100, p - 0.8 lay in [-0.003, +0.014] reduced and in [-0.004, +0.008] at full size (the
+    uncombed frames, reduced: [-0.001, +0.004]), so the bound is 0.02 where it was 0.01: far from
+    the p = 0 of rows that stand in for lines. */
     for (double p : { 0.3, 0.8 })
     {
         DivisionModel truth;
@@ -193,7 +198,7 @@ TEST(FrameEdges, InterlacedAndBlockyFramesKeepTheirP)
         const Mat img = imdecode(jpeg, IMREAD_UNCHANGED);
         EstimationReport r;
         estimateDivisionModel(img, EstimationParams(), &r);
-        EXPECT_NEAR(r.p, p, 0.01);
+        EXPECT_NEAR(r.p, p, 0.02);
     }
 }
 

@@ -43,7 +43,7 @@ TEST(Params, DefaultsAreThePapers)
 
 TEST(Params, TableDescribesEveryField)
 {
-    ASSERT_EQ(paramCount(), 24u);
+    ASSERT_EQ(paramCount(), 25u);
     const EstimationParams defaults;
     std::set<std::string> names, flags, cNames;
     int lastStage = PARAM_STAGE_EDGES;

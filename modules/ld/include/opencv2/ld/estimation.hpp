@@ -57,6 +57,9 @@ struct CV_EXPORTS_W_SIMPLE EstimationReport
     CV_WRAP EstimationReport();
     CV_PROP_RW bool linesFound;     //!< false: no usable line, the estimate threw "no lines found"
     CV_PROP_RW Size imageSize;
+    /** the size the estimate worked at: imageSize, or a large photo halved until its diagonal is
+    at most 1621 px (EstimationParams::reduceLargeImages); every figure in pixels is imageSize's */
+    CV_PROP_RW Size workingSize;
     CV_PROP_RW double rMax;         //!< r_max of the image about the centre
     CV_PROP_RW double p0;           //!< best p of the Hough grid (p about searchRadius)
     /** refined p (Equation 5, about rMax); NaN when the lens has no p: its singular circle lies

@@ -54,6 +54,12 @@ struct CV_EXPORTS_W_SIMPLE EstimationParams
     /** Sub-pixel edge positions (true; see detectOrientedEdges). false keeps the pixel centres
     of the paper's Canny. */
     CV_PROP_RW bool   subpixelEdges;
+    /** A photo whose diagonal exceeds 1621 px is estimated halved (by 2, 4, ...) until it does not,
+    and the model and the report are carried back to its pixels (true): the method's constants in
+    pixels (cannySigma, maxDistance, minDistanceSep, distanceStep, and the bounds on a model's
+    uncertainty) are for photos of about a megapixel (src/working_scale.cpp). The pixel parameters
+    above and below are then in pixels of the reduced photo. false: at the photo's own size. */
+    CV_PROP_RW bool   reduceLargeImages;
 
     // ---- Stage 2: improved Hough transform (Table 3) ------------------------------------------
     CV_PROP_RW double maxDistance;     //!< max_d, point-to-line distance for association (3.0)
