@@ -50,6 +50,25 @@ void correct(const Mat& image, Mat& corrected, const ld::DivisionModel& model, c
     ld::undistortDivision(image, corrected, model, o.alpha, Size(), INTER_LINEAR, BORDER_CONSTANT, Scalar(), o.fov);
 }
 
+/** --edges: the edge map the estimate saw, at the photo's size. A large photo was estimated at
+@p workingSize (EstimationParams::reduceLargeImages): its edges are found there and each working
+pixel drawn as the block of the photo it stands for. Throws what stage 1 throws for a bad input. */
+Mat edgePicture(const Mat& image, Size workingSize, const Options& o)
+{
+    const bool reduced = workingSize.area() > 0 && workingSize != image.size();
+    Mat seen = image;
+    if (reduced)
+        resize(image, seen, workingSize, 0, 0, INTER_AREA);
+    Mat edgeMap;
+    std::vector<Point2f> pts;
+    std::vector<float> ori;
+    ld::detectOrientedEdges(seen, pts, ori, o.params.cannySigma, o.params.cannyLow, o.params.cannyHigh, edgeMap,
+                            o.params.subpixelEdges);
+    if (reduced)
+        resize(edgeMap, edgeMap, image.size(), 0, 0, INTER_NEAREST);
+    return edgeMap;
+}
+
 } // namespace
 
 void processImage(const Options& o, const std::string& name, const Mat& image, bool many, InputResult& r,
@@ -90,14 +109,10 @@ void processImage(const Options& o, const std::string& name, const Mat& image, b
             // Without lines there is nothing to draw, but the edges show why none were found.
             if (!o.edges.empty())
             {
-                Mat edgeMap;
-                std::vector<Point2f> pts;
-                std::vector<float> ori;
                 try
                 {
-                    ld::detectOrientedEdges(image, pts, ori, o.params.cannySigma, o.params.cannyLow, o.params.cannyHigh,
-                                            edgeMap);
-                    writeImage(outputPath(o.edges, name, r.relDir, "_edges", many, ".png"), edgeMap);
+                    writeImage(outputPath(o.edges, name, r.relDir, "_edges", many, ".png"),
+                               edgePicture(image, r.report.workingSize, o));
                 }
                 catch (const std::exception&)
                 {
@@ -147,12 +162,8 @@ void processImage(const Options& o, const std::string& name, const Mat& image, b
         t = nowMs();
         if (!o.edges.empty())
         {
-            Mat edgeMap;
-            std::vector<Point2f> pts;
-            std::vector<float> ori;
-            ld::detectOrientedEdges(image, pts, ori, o.params.cannySigma, o.params.cannyLow, o.params.cannyHigh, edgeMap,
-                                    o.params.subpixelEdges);
-            writeImage(outputPath(o.edges, name, r.relDir, "_edges", many, ".png"), edgeMap);
+            writeImage(outputPath(o.edges, name, r.relDir, "_edges", many, ".png"),
+                       edgePicture(image, r.report.workingSize, o));
         }
         if (!o.lines.empty())
             writeImage(outputPath(o.lines, name, r.relDir, "_lines", many, ".png"), drawLines(image, r.report));

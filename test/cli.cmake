@@ -57,6 +57,21 @@ ld_cli_test(demo_exhaustive_search ARGS --cwd ${W}/demo_exhaustive --json -
   --expect "all(s['score'] is not None for s in d['hough_scores']) and len(d['hough_scores']) == 31 and d['p0'] == 1.2"
   -- ${CORRECT} --demo -o exhaustive_search.png --json - --exhaustive-search)
 
+# ---- a large photo: estimated halved, everything in its own pixels; --full-resolution -----------
+ld_cli_test(large_photo_halved ARGS --json - --absent ${W}/out/large.png --absent ${W}/out/large_edges.png
+  --absent ${W}/out/large_lines.png
+  --expect "d['evidence']['working_size'] == [1000, 750] and (d['width'], d['height']) == (2000, 1500)"
+  --expect "near(d['model']['p'], 0.87, 0.01) and near(d['model']['cx'], 999.5, 1e-9)"
+  --expect "png_size('${W}/out/large_edges.png') == (2000, 1500) and png_size('${W}/out/large_lines.png') == (2000, 1500)"
+  --expect "max(abs(l['distance']) for l in d['lines']) > 1300"
+  --stderr "warning: the photo \\(2000x1500\\) was estimated at 1000x750, reduced 2 times"
+  -- ${CORRECT} ${IN}/large.png -o ${W}/out/large.png --edges ${W}/out/large_edges.png
+     --lines ${W}/out/large_lines.png --json -)
+ld_cli_test(large_photo_full_resolution ARGS --json - --absent ${W}/out/large_full.png
+  --expect "d['evidence']['working_size'] == [2000, 1500] and near(d['model']['p'], 0.87, 0.01)"
+  --no-stderr "was estimated at"
+  -- ${CORRECT} ${IN}/large.png -o ${W}/out/large_full.png --full-resolution --json -)
+
 # ---- a circular fisheye: no p (null), kappa, the image circle, framed by --fov -------------------
 ld_cli_test(circular_fisheye ARGS --json -
   --expect "d['model']['p'] is None and d['model']['kappa'] < -1 and d['uncertainty']['p_std'] is None"

@@ -15,6 +15,7 @@ import os
 import re
 import shlex
 import shutil
+import struct
 import subprocess
 import sys
 
@@ -75,7 +76,9 @@ def main():
         except ValueError as e:
             failures.append("not JSON (%s): %r" % (e, text[:300]))
     env = {"d": d, "files": lambda g: sorted(glob.glob(g)), "near": lambda x, y, t: abs(x - y) <= t,
-           "os": os, "json": json}
+           "os": os, "json": json,
+           # a PNG's width and height, from its header
+           "png_size": lambda p: struct.unpack(">II", open(p, "rb").read()[16:24])}
     for expr in a.expect:
         try:
             ok = eval(expr, env)

@@ -64,6 +64,15 @@ int main(int argc, char** argv)
         cv::ld::DivisionModel truth;
         write("small.png", cv::ld::renderDistortedScene(sp, truth));
     }
+    // A photo larger than the method's size (its diagonal 2500 px): estimated halved.
+    {
+        cv::ld::SyntheticSceneParams sp;
+        sp.size = cv::Size(2000, 1500);
+        sp.p = 0.87;
+        sp.noiseSigma = 2.0;
+        cv::ld::DivisionModel truth;
+        write("large.png", cv::ld::renderDistortedScene(sp, truth));
+    }
     // A circular fisheye (190 degrees, its image circle cut by the frame's top and bottom): no p.
     write("fisheye_room.png", cv::ld::renderFisheyeRoom(cv::ld::FisheyeRoomParams()).image);
     write("one_pixel.png", cv::Mat(1, 1, CV_8UC1, cv::Scalar(100)));
