@@ -301,6 +301,46 @@ TEST(RealLenses, JointEstimateReachesTheFloor)
     }
 }
 
+//! The photos of a set resized by a factor, the truth scaled with them (TruthSet::scaled), each
+//! estimated with the default parameters: their whole-image errors and the scaled set's floor.
+struct ScaledRun
+{
+    std::vector<double> errors;
+    double floor = 0;
+};
+
+ScaledRun runScaled(const std::string& dir, const char* name, double scale)
+{
+    ScaledRun run;
+    const TruthSet t = TruthSet::load(dir).scaled(scale);
+    run.floor = divisionFloor(t).error.rmsPx;
+    for (const Photo& p : t.photos)
+    {
+        if (!p.used)
+            continue;
+        const Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
+        EXPECT_FALSE(img.empty()) << p.file;
+        if (img.empty())
+            continue;
+        ld::EstimationReport r;
+        try
+        {
+            run.errors.push_back(
+                wholeImageError(t, ld::estimateDivisionModel(t.scaledPhoto(img), ld::EstimationParams(), &r)).rmsPx);
+            EXPECT_EQ(r.imageSize, t.imageSize) << "the report is in the resized photo's pixels";
+        }
+        catch (const cv::Exception& e)
+        {
+            ADD_FAILURE() << name << " " << p.file << " resized by " << scale << ": " << e.err;
+        }
+    }
+    if (!run.errors.empty())
+        std::printf("%s resized by %g: %zu photos, median %.2f px, worst %.2f px, floor %.2f\n", name, scale,
+                    run.errors.size(), median(run.errors), *std::max_element(run.errors.begin(), run.errors.end()),
+                    run.floor);
+    return run;
+}
+
 /* The same lenses in small photos: every photo at half size (INTER_AREA), the truth's camera matrix
 scaled with it (TruthSet::scaled: pixel centres at integers, c' = (c + 0.5) / 2 - 0.5). A small image's score curve
 is flatter than its lines, and its peak can lie far from where they are straightest (fisheye640's
@@ -315,34 +355,13 @@ TEST(RealLenses, HalfSizePhotosHaveLines)
         {
             GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << name << ": real-lens accuracy skipped";
         }
-        const TruthSet half = TruthSet::load(dir).scaled(0.5);
-        const double floor = divisionFloor(half).error.rmsPx;
-        std::vector<double> errors;
-        for (const Photo& p : half.photos)
-        {
-            if (!p.used)
-                continue;
-            const Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
-            ASSERT_FALSE(img.empty()) << p.file;
-            const Mat small = half.scaledPhoto(img);
-            ld::EstimationReport r;
-            try
-            {
-                errors.push_back(wholeImageError(half, ld::estimateDivisionModel(small, ld::EstimationParams(), &r)).rmsPx);
-            }
-            catch (const cv::Exception& e)
-            {
-                ADD_FAILURE() << name << " " << p.file << " at half size: " << e.err;
-            }
-        }
-        ASSERT_FALSE(errors.empty());
-        std::printf("%s at half size: %zu photos, median %.2f px, worst %.2f px, floor %.2f\n", name, errors.size(),
-                    median(errors), *std::max_element(errors.begin(), errors.end()), floor);
+        const ScaledRun half = runScaled(dir, name, 0.5);
+        ASSERT_FALSE(half.errors.empty());
         // the fisheye's worst photo within the 3 floors + 1 px, as at full size (the action
         // camera's 3D_L0499 and 3D_L0503 are not, at 5.3 and 6.7 px: doc/accuracy.md)
         if (std::string(name) == "fisheye640")
         {
-            EXPECT_LE(*std::max_element(errors.begin(), errors.end()), 3 * floor + 1.0);
+            EXPECT_LE(*std::max_element(half.errors.begin(), half.errors.end()), 3 * half.floor + 1.0);
         }
     }
 }
@@ -360,32 +379,9 @@ TEST(RealLenses, TwiceTheSizeMeetsTheMedianTarget)
         {
             GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << name << ": real-lens accuracy skipped";
         }
-        const TruthSet big = TruthSet::load(dir).scaled(2.0);
-        const double floor = divisionFloor(big).error.rmsPx;
-        std::vector<double> errors;
-        for (const Photo& p : big.photos)
-        {
-            if (!p.used)
-                continue;
-            const Mat img = imread(dir + "/" + p.file, IMREAD_UNCHANGED);
-            ASSERT_FALSE(img.empty()) << p.file;
-            ld::EstimationReport r;
-            try
-            {
-                errors.push_back(
-                    wholeImageError(big, ld::estimateDivisionModel(big.scaledPhoto(img), ld::EstimationParams(), &r))
-                        .rmsPx);
-                EXPECT_EQ(r.imageSize, big.imageSize);
-            }
-            catch (const cv::Exception& e)
-            {
-                ADD_FAILURE() << name << " " << p.file << " at twice the size: " << e.err;
-            }
-        }
-        ASSERT_FALSE(errors.empty());
-        std::printf("%s at twice the size: %zu photos, median %.2f px, worst %.2f px, floor %.2f\n", name,
-                    errors.size(), median(errors), *std::max_element(errors.begin(), errors.end()), floor);
-        EXPECT_LE(median(errors), std::max(2 * floor, floor + 0.5)) << name;
+        const ScaledRun big = runScaled(dir, name, 2.0);
+        ASSERT_FALSE(big.errors.empty());
+        EXPECT_LE(median(big.errors), std::max(2 * big.floor, big.floor + 0.5)) << name;
     }
 }
 
