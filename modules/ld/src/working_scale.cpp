@@ -36,7 +36,8 @@ WorkingScale::WorkingScale(Size frameSize, bool reduce) : frame_(frameSize), wor
     if (!reduce)
         return;
     const double diagonal = std::hypot((double)frameSize.width, (double)frameSize.height);
-    while (diagonal / factor_ > kMaxWorkingDiagonal)
+    const int shorter = std::min(frameSize.width, frameSize.height);
+    while (diagonal / factor_ > kMaxWorkingDiagonal && shorter / (2 * factor_) >= kMinWorkingSide)
         factor_ *= 2;
     // An odd side rounds: the per-axis factors (rescaleDivisionModel) keep the centres exact.
     working_ = Size(std::max(1, cvRound(frameSize.width / factor_)), std::max(1, cvRound(frameSize.height / factor_)));
@@ -55,6 +56,13 @@ Mat WorkingScale::reduce(const Mat& picture) const
     Mat src = picture, out;
     if (depth == CV_8U)
         picture.convertTo(src, CV_16U, 257.0);
+    if (depth == CV_32F)
+    {   // summed in double: finite levels near FLT_MAX would overflow a float sum of the block
+        picture.convertTo(src, CV_64F);
+        resize(src, out, working_, 0, 0, INTER_AREA);
+        out.convertTo(out, CV_32F);
+        return out;
+    }
     resize(src, out, working_, 0, 0, INTER_AREA);
     return out;
 }

@@ -14,6 +14,9 @@ struct Stage3Outcome;
 /** The largest diagonal (px) a photo is estimated at before it is halved (working_scale.cpp says
 why): sqrt(2) times the diagonal at which the Hough grid's 0.1 degree and 1 px steps agree. */
 const double kMaxWorkingDiagonal = 1621.0;
+//! A photo is never halved below this many pixels across (stage 1's smallest image,
+//! checkImageSize): a strip that thin is estimated as it is, and its errors name its own size.
+const int kMinWorkingSide = 8;
 
 /** The photo of @p frameSize as the estimate sees it: halved (by an exact factor of two, each
 working pixel the mean of a 2x2 block) while its diagonal exceeds kMaxWorkingDiagonal, when

@@ -47,6 +47,23 @@ TEST(BadInput, Images)
     Mat nan(64, 64, CV_32F, Scalar(1));
     nan.at<float>(5, 5) = std::numeric_limits<float>::quiet_NaN();
     expectError([&] { estimateWith(nan, p); }, Error::StsBadArg, "image contains NaN or infinite values");
+    // the same for a photo large enough to be estimated halved (working_scale.cpp): its own faults
+    expectError([&] { estimateWith(Mat(1500, 2000, CV_8UC2, Scalar(0)), p); }, Error::StsUnsupportedFormat,
+                "image has 2 channels");
+    expectError([&] { estimateWith(Mat(1500, 2000, CV_64F, Scalar(0)), p); }, Error::StsUnsupportedFormat,
+                "image has depth CV_64F");
+    Mat bigNan(1500, 2000, CV_32F, Scalar(1));
+    bigNan.at<float>(700, 900) = std::numeric_limits<float>::infinity();
+    expectError([&] { estimateWith(bigNan, p); }, Error::StsBadArg, "image contains NaN or infinite values");
+    expectError([&] { estimateWith(Mat(4, 5000, CV_8U, Scalar(0)), p); }, Error::StsBadSize, "image is 5000x4");
+    // finite levels near FLT_MAX stay finite when the photo is halved (not "infinite values"): its
+    // one straight edge through the centre is read as at any size, one line that says nothing of p
+    Mat bigHuge(1500, 2000, CV_32F, Scalar(0));
+    bigHuge.colRange(1000, 2000).setTo(3e38f);
+    EstimationReport r;
+    EXPECT_NO_THROW(estimateDivisionModel(bigHuge, p, &r));
+    EXPECT_EQ(r.numLines, 1);
+    EXPECT_FALSE(r.reliable);
 }
 
 TEST(BadInput, Parameters)

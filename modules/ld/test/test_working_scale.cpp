@@ -22,6 +22,9 @@ TEST(WorkingScale, HalvesUntilTheDiagonalIsTheMethods)
     EXPECT_EQ(WorkingScale(Size(4000, 3000), true).factor(), 4.0);
     EXPECT_EQ(WorkingScale(Size(4000, 3000), false).workingSize(), Size(4000, 3000));
     EXPECT_EQ(WorkingScale(Size(4000, 3000), false).factor(), 1.0);
+    // never below stage 1's 8 px across: a strip is halved only as far as that
+    EXPECT_EQ(WorkingScale(Size(5000, 20), true).workingSize(), Size(2500, 10));
+    EXPECT_EQ(WorkingScale(Size(5000, 10), true).workingSize(), Size(5000, 10));
     EXPECT_TRUE(WorkingScale(Size(1000, 750), true).note().empty());
     EXPECT_NE(WorkingScale(Size(2001, 1501), true).note().find("estimated at 1000x750"), std::string::npos)
         << WorkingScale(Size(2001, 1501), true).note();
