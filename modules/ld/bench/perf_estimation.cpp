@@ -144,7 +144,7 @@ BENCHMARK(BM_Stage3_NewtonRound)->Apply(imageArgs);
 /* The whole estimate (stages 1-3, as estimateDivisionModel runs them). The counters give the
 stage times of the last run from EstimationReport::timings, so one line of the table shows where
 the time goes. */
-void estimate(benchmark::State& state, bool fast)
+void estimate(benchmark::State& state, bool fast, bool reduce = true)
 {
     const int arg = (int)state.range(0);
     const Mat& image = imageFor(state, arg);
@@ -152,6 +152,7 @@ void estimate(benchmark::State& state, bool fast)
         return;
     EstimationParams params;
     params.fastSearch = fast;
+    params.reduceLargeImages = reduce;
     EstimationReport rep;
     for (auto _ : state)
     {
@@ -172,12 +173,18 @@ void estimate(benchmark::State& state, bool fast)
     state.counters["refine_ms"] = rep.timings.refine;
     state.counters["p"] = rep.p;
     state.counters["lines"] = rep.numLines;
+    state.counters["working_width"] = rep.workingSize.width;
 }
 // BM_Estimate: the coarse-to-fine search of p, the default of EstimationParams (fastSearch);
-// BM_EstimateExhaustive: every p of the grid (the paper's Algorithm 1).
+// BM_EstimateExhaustive: every p of the grid (the paper's Algorithm 1). Both with the defaults'
+// working size: from 1920x1080 up, the photo is estimated halved (working_scale.cpp).
+// BM_EstimateFullResolution: the default search at the photo's own size (--full-resolution), the
+// method's growth with the pixels (doc/performance.md's growth table).
 void BM_Estimate(benchmark::State& state) { estimate(state, true); }
 void BM_EstimateExhaustive(benchmark::State& state) { estimate(state, false); }
+void BM_EstimateFullResolution(benchmark::State& state) { estimate(state, true, false); }
 BENCHMARK(BM_Estimate)->Apply(imageArgs);
 BENCHMARK(BM_EstimateExhaustive)->Apply(imageArgs);
+BENCHMARK(BM_EstimateFullResolution)->Apply(imageArgs);
 
 } // namespace
