@@ -375,6 +375,8 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         r.error0 = r.linesFound ? pixelArea * straightnessError(lines[i].lines, model0) : 0.0;
         r.error = r.linesFound ? pixelArea * straightnessError(lines[i].lines, out.chosen.model) : 0.0;
         scale.toFrame(lines[i].lines);
+        r.searchRadius = searchRadius > 0 ? searchRadius * scale.factor() : frameRMax;
+        r.imageCircleRadius = data[i].imageCircle * scale.factor();
         for (const DetectedLine& l : lines[i].lines)
         {
             r.numPoints += (int)l.points.size();

@@ -97,6 +97,32 @@ TEST(WorkingScale, ALargePhotoGivesItsLensInItsOwnPixels)
         EXPECT_EQ(w.find("was estimated at"), String::npos) << w;
 }
 
+TEST(WorkingScale, AJointEstimateOfLargePhotosIsInTheirPixels)
+{
+    std::vector<Mat> images;
+    DivisionModel truth;
+    for (int seed = 1; seed <= 2; ++seed)
+        images.push_back(ld_test::renderScene({ SCENE_FACADE, Size(2000, 1500), 0.87, 2.0, 0, false }, seed, truth));
+    JointEstimationReport report;
+    const DivisionModel model = estimateDivisionModelJoint(images, EstimationParams(), &report);
+    EXPECT_NEAR(report.joint.p, 0.87, 0.01);
+    EXPECT_NEAR(model.k1, truth.k1, 0.01 * std::abs(truth.k1));
+    EXPECT_EQ(report.joint.imageSize, Size(2000, 1500));
+    EXPECT_EQ(report.joint.workingSize, Size(1000, 750));
+    const double rMax = maxRadius(Size(2000, 1500), imageCenter(Size(2000, 1500)));
+    EXPECT_NEAR(report.joint.searchRadius, rMax, 1e-6);
+    ASSERT_EQ(report.images.size(), 2u);
+    for (const EstimationReport& r : report.images)
+    {
+        EXPECT_EQ(r.imageSize, Size(2000, 1500));
+        EXPECT_EQ(r.workingSize, Size(1000, 750));
+        EXPECT_NEAR(r.searchRadius, rMax, 1e-6);
+        EXPECT_NEAR(r.rMax, rMax, 1e-6);
+        // each image's E in the photo's pixels: its lines under the joint model
+        EXPECT_NEAR(r.error, straightnessError(r.lines, model), 1e-6 + 1e-3 * r.error);
+    }
+}
+
 TEST(WorkingScale, TheSamePictureInEveryDepthIsReducedAlike)
 {
     const ld_test::SceneCase c{ SCENE_CHECKERBOARD, Size(1920, 1080), 0.62, 3.0, 0, false };
