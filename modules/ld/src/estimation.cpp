@@ -45,7 +45,7 @@ DivisionModel estimateDivisionModel(InputArray image, const EstimationParams& pa
     // of the disc of kImageCircleDisc of it and measures p about the disc's radius, where the lens
     // has a p even when its singular circle lies inside the frame (frame_edges.cpp says why).
     const double circle = detail::imageCircleRadius(picture, params.cannySigma);
-    report.imageCircleRadius = circle * scale.factor();
+    report.imageCircleRadius = circle * scale.lengthScale();
     report.timings.edges = detail::nowMs() - t;
     if (points.empty())
         detail::throwNoLinesFound("the image has no edges (is it uniform?)");

@@ -365,7 +365,7 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
     }
     out.imageCircleRadius = circle;
     const DivisionModel model0 = DivisionModel::fromPWithCenter(p0, center, searchRadius > 0 ? searchRadius : rMax);
-    const double pixelArea = scale.factor() * scale.factor(); // E in px^2 of the photo
+    const double pixelArea = scale.lengthScale() * scale.lengthScale(); // E in px^2 of the photo
     for (size_t i = 0; i < n; ++i)
     {
         EstimationReport& r = report.images[i];
@@ -375,8 +375,8 @@ DivisionModel estimateDivisionModelJoint(InputArrayOfArrays imagesIn, const Esti
         r.error0 = r.linesFound ? pixelArea * straightnessError(lines[i].lines, model0) : 0.0;
         r.error = r.linesFound ? pixelArea * straightnessError(lines[i].lines, out.chosen.model) : 0.0;
         scale.toFrame(lines[i].lines);
-        r.searchRadius = searchRadius > 0 ? searchRadius * scale.factor() : frameRMax;
-        r.imageCircleRadius = data[i].imageCircle * scale.factor();
+        r.searchRadius = searchRadius > 0 ? searchRadius * scale.lengthScale() : frameRMax;
+        r.imageCircleRadius = data[i].imageCircle * scale.lengthScale();
         for (const DetectedLine& l : lines[i].lines)
         {
             r.numPoints += (int)l.points.size();

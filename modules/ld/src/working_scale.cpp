@@ -41,6 +41,7 @@ WorkingScale::WorkingScale(Size frameSize, bool reduce) : frame_(frameSize), wor
         factor_ *= 2;
     // An odd side rounds: the per-axis factors (rescaleDivisionModel) keep the centres exact.
     working_ = Size(std::max(1, cvRound(frameSize.width / factor_)), std::max(1, cvRound(frameSize.height / factor_)));
+    lengthScale_ = std::sqrt(((double)frame_.width / working_.width) * ((double)frame_.height / working_.height));
 }
 
 Mat WorkingScale::reduce(const Mat& picture) const
@@ -97,7 +98,7 @@ void WorkingScale::toFrame(RefinementResult& result) const
 {
     if (!reduced())
         return;
-    const double s2 = factor_ * factor_;
+    const double s2 = lengthScale_ * lengthScale_;
     result.model = toFrame(result.model);
     result.error0 *= s2;
     result.error *= s2;
@@ -123,8 +124,7 @@ void WorkingScale::toFrame(Stage3Outcome& o) const
 {
     if (!reduced())
         return;
-    // The radii by the geometric mean of the axes' factors, as k1 (rescaleDivisionModel).
-    const double s = std::sqrt(((double)frame_.width / working_.width) * ((double)frame_.height / working_.height));
+    const double s = lengthScale_;
     toFrame(o.chosen);
     toFrame(o.newton);
     toFrame(o.ceres);

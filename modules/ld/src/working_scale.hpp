@@ -30,6 +30,10 @@ public:
     Size workingSize() const { return working_; }
     //! photo pixels per working pixel: 1, 2, 4, ...
     double factor() const { return factor_; }
+    /** What a length in working pixels is multiplied by in the photo's: the geometric mean of the
+    two axes' factors (an odd side rounds, so they may differ from factor() by a fraction of a
+    pixel), as rescaleDivisionModel scales k1; E (px^2) by its square. */
+    double lengthScale() const { return lengthScale_; }
     bool reduced() const { return factor_ > 1; }
 
     //! The picture at the working size (@p picture itself when not reduced).
@@ -53,6 +57,7 @@ public:
 private:
     Size frame_, working_;
     double factor_ = 1;
+    double lengthScale_ = 1;
 };
 
 } // namespace detail

@@ -22,6 +22,10 @@ TEST(WorkingScale, HalvesUntilTheDiagonalIsTheMethods)
     EXPECT_EQ(WorkingScale(Size(4000, 3000), true).factor(), 4.0);
     EXPECT_EQ(WorkingScale(Size(4000, 3000), false).workingSize(), Size(4000, 3000));
     EXPECT_EQ(WorkingScale(Size(4000, 3000), false).factor(), 1.0);
+    // an odd side rounds: lengths scale by the geometric mean of the two axes' factors
+    EXPECT_EQ(WorkingScale(Size(2001, 1501), true).workingSize(), Size(1000, 750));
+    EXPECT_DOUBLE_EQ(WorkingScale(Size(2001, 1501), true).lengthScale(), std::sqrt(2.001 * (1501.0 / 750)));
+    EXPECT_EQ(WorkingScale(Size(2000, 1500), true).lengthScale(), 2.0);
     // never below stage 1's 8 px across: a strip is halved only as far as that
     EXPECT_EQ(WorkingScale(Size(5000, 20), true).workingSize(), Size(2500, 10));
     EXPECT_EQ(WorkingScale(Size(5000, 10), true).workingSize(), Size(5000, 10));
