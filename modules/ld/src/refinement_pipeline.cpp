@@ -886,62 +886,117 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
     const int extendedKind = !mayExtend ? params.model : strongBarrel ? MODEL_K1K2_CENTER : MODEL_K1K2;
     const double minGainZ = strongBarrel || photosWithLines >= kSecondTermPhotos ? 0.0 : kSinglePhotoSecondTermZ;
     out.automaticModel = mayExtend;
-    // the uncertainty of the extended model the rule chose, measured for the choice (below)
-    std::optional<Stage3Outcome> extendedMeasured;
-    if (extendedKind != MODEL_K1)
-    {
-        /* The extended models start from the one-parameter rounds' model and lines. Their lines
-        were associated about the image centre: once the centre moves, points near the border move
-        by pixels, so each round refits the lines at the current model and re-associates.
+    /* An extended model of @p kind fitted from @p startModel to the lines @p ext (those associated
+    at p0, see associatedAtP0), which it leaves as its final lines; @p iterations counts the solves'.
 
-        The centre is weakly determined and a single non-straight edge can move it by pixels, since
-        with three or four unknowns some model straightens that edge too (measured on synthetic
-        segment scenes: centre errors up to 7 px with plain E and outlier rejection at the current
-        model, about 1 px with the robust step below). So each round first finds the model most
-        lines agree on (a Cauchy loss per line, see detail::refineDivisionModelCeres), drops the
-        lines that disagree with it, and only then minimises E itself on the lines that are left. */
-        const String name = distortionModelName(extendedKind);
-        std::vector<ImageLines> ext = associatedAtP0;
-        RefinementResult res;
-        int iterations = 0;
-        // A model that runs off (its centre beyond kMaxCentreShift) or folds the image ends the
-        // rounds: the fallback below takes over, and a later round would start from nonsense.
-        auto runsOff = [&](const DivisionModel& m) {
-            return !std::isfinite(m.k1) || cv::norm(m.center - center) / rMax > kMaxCentreShift ||
-                   !m.isOneToOne(radiusAbout(m.center));
-        };
-        /* Two rounds. The first: the robust solve, the lines that disagree with it dropped, E
-        minimised on the rest. The second: the points re-associated at that model (near the
-        borders it moves them by pixels from where the one-parameter model had them) and E
-        minimised again. More rounds were run until the model stopped moving, up to 9: each one
-        drops the lines that disagree with the round's model, and a dropped line never comes back,
-        so the rounds mostly thinned the evidence (the joint fisheye640 estimate went from 238 lines
-        to 64) while the model moved by less than its uncertainty. Measured against the truth, the
-        two rounds are better for the default and joint estimates of the real sets, and mixed for
-        a single photo's explicit k1-center and k1k2-center and for rendered fisheyes
-        (doc/accuracy.md), at a fifth of the cost. */
+    Its lines were associated about the image centre: once the centre moves, points near the
+    border move by pixels, so each round refits the lines at the current model and re-associates.
+    The centre is weakly determined and a single non-straight edge can move it by pixels, since
+    with three or four unknowns some model straightens that edge too (measured on synthetic
+    segment scenes: centre errors up to 7 px with plain E and outlier rejection at the current
+    model, about 1 px with the robust step below). So each round first finds the model most
+    lines agree on (a Cauchy loss per line, see detail::refineDivisionModelCeres), drops the
+    lines that disagree with it, and only then minimises E itself on the lines that are left.
+
+    Two rounds. The first: the robust solve, the lines that disagree with it dropped, E
+    minimised on the rest. The second: the points re-associated at that model (near the
+    borders it moves them by pixels from where the one-parameter model had them) and E
+    minimised again. More rounds were run until the model stopped moving, up to 9: each one
+    drops the lines that disagree with the round's model, and a dropped line never comes back,
+    so the rounds mostly thinned the evidence (the joint fisheye640 estimate went from 238 lines
+    to 64) while the model moved by less than its uncertainty. Measured against the truth, the
+    two rounds are better for the default and joint estimates of the real sets, and mixed for
+    a single photo's explicit k1-center and k1k2-center and for rendered fisheyes
+    (doc/accuracy.md), at a fifth of the cost. */
+    // A model that runs off (its centre beyond kMaxCentreShift) or folds the image ends the
+    // rounds: the fallback takes over, and a later round would start from nonsense.
+    auto runsOff = [&](const DivisionModel& m) {
+        return !std::isfinite(m.k1) || cv::norm(m.center - center) / rMax > kMaxCentreShift ||
+               !m.isOneToOne(radiusAbout(m.center));
+    };
+    auto fitExtended = [&](int kind, const DivisionModel& startModel, std::vector<ImageLines>& ext, int& iterations) {
         const std::vector<DetectedLine> start = pooled(ext);
-        const RefinementResult robust = refineDivisionModelCeres(thinnedForFit(start, kRobustPointStep), refined.model, size,
-                                                                 extendedKind, params, robustScale(start, refined.model),
+        const RefinementResult robust = refineDivisionModelCeres(thinnedForFit(start, kRobustPointStep), startModel,
+                                                                 size, kind, params, robustScale(start, startModel),
                                                                  false, searchRadius);
         iterations += robust.iterations;
-        res = robust;
+        RefinementResult res = robust;
         if (!runsOff(robust.model))
         {
             dropInconsistentLines(ext, robust.model);
-            res = refineDivisionModelCeres(thinnedForFit(pooled(ext)), robust.model, size, extendedKind, params, 0.0,
-                                           false, searchRadius);
+            res = refineDivisionModelCeres(thinnedForFit(pooled(ext)), robust.model, size, kind, params, 0.0, false,
+                                           searchRadius);
             iterations += res.iterations;
             std::vector<ImageLines> again =
                 runsOff(res.model) ? std::vector<ImageLines>() : reassociate(ext, res.model, params);
             if (lineCount(again) > 0)
             {
-                res = refineDivisionModelCeres(thinnedForFit(pooled(again)), res.model, size, extendedKind, params,
-                                               0.0, false, searchRadius);
+                res = refineDivisionModelCeres(thinnedForFit(pooled(again)), res.model, size, kind, params, 0.0, false,
+                                               searchRadius);
                 iterations += res.iterations;
                 ext = std::move(again);
             }
         }
+        return res;
+    };
+    /* Two-fold cross-validation of a model of @p kind, fitted from @p startModel, against a simpler
+    one that @p baseline fits to a half: each held-out line's gain is its sum of squared distances
+    under the simpler model minus under @p kind, both fitted on the other half, and the gains'
+    signed-rank statistic is returned (signedRankZ). @p fitted is false when a fold's fit of @p kind
+    ran off. The two folds are independent fits, run side by side; their gains are combined in fold
+    order.
+
+    The halves: in one photo, alternate lines (a photo's lines are ranked by votes, so
+    both halves span the frame alike); over several, alternate photos. The lens is what
+    the photos share: a term that straightens one scene's own curved things (a bent
+    sheet, a curved facade the significance test let through) predicts the other
+    photos' lines no better, where alternate lines would carry the same bend into both
+    halves. On the real sets and the renders, whose extensions are strong lenses', the
+    two splits give the same estimates; on re-lensed action-camera photos of mild lenses
+    (doc/accuracy.md) the photos' split is the one that follows the lens. */
+    auto heldOutGainZ = [&](const std::vector<ImageLines>& ext, const std::vector<DetectedLine>& lines, int kind,
+                            const DivisionModel& startModel, const auto& baseline, bool& fitted) {
+        std::vector<DetectedLine> half[2];
+        int extPhotos = 0;
+        for (const ImageLines& im : ext)
+            extPhotos += !im.lines.empty();
+        size_t j = 0;
+        int photo = 0;
+        for (const ImageLines& im : ext)
+        {
+            for (size_t k = 0; k < im.lines.size(); ++k, ++j)
+                half[extPhotos >= 2 ? photo % 2 : j % 2].push_back(lines[j]);
+            photo += !im.lines.empty();
+        }
+        std::vector<double> foldGain[2];
+        bool foldRanOff[2] = { false, false };
+        parallel_for_(Range(0, 2), [&](const Range& folds) {
+            for (int f = folds.start; f < folds.end; ++f)
+            {
+                const RefinementResult a = baseline(half[f]);
+                const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), startModel, size, kind,
+                                                                    params, 0.0, false, searchRadius);
+                foldRanOff[f] = runsOff(b.model);
+                for (const DetectedLine& l : half[1 - f])
+                    if (l.points.size() >= 2)
+                        foldGain[f].push_back((lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
+                                              (double)l.points.size());
+            }
+        });
+        std::vector<double> gain = foldGain[0];
+        gain.insert(gain.end(), foldGain[1].begin(), foldGain[1].end());
+        fitted = !foldRanOff[0] && !foldRanOff[1];
+        return signedRankZ(gain);
+    };
+    // the uncertainty of the extended model the rule chose, measured for the choice (below)
+    std::optional<Stage3Outcome> extendedMeasured;
+    if (extendedKind != MODEL_K1)
+    {
+        // The extended models start from the one-parameter rounds' model and lines (fitExtended).
+        const String name = distortionModelName(extendedKind);
+        std::vector<ImageLines> ext = associatedAtP0;
+        int iterations = 0;
+        RefinementResult res = fitExtended(extendedKind, refined.model, ext, iterations);
         std::vector<DetectedLine> lines = pooled(ext); // the extended model's final lines
         res.error = straightnessError(lines, res.model);
         res.iterations = iterations;
@@ -982,30 +1037,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 the lenses that need the term (measured: 3D_L0497, 18 of 18 held-out lines
                 straighter, t = 1.2); and not the bare count of lines that gain (a sign test): a
                 joint estimate's many short central lines gain next to nothing either way and drown
-                the long ones (8 photos of the action camera: 114 of 202).
-
-                The halves: in one photo, alternate lines (a photo's lines are ranked by votes, so
-                both halves span the frame alike); over several, alternate photos. The lens is what
-                the photos share: a term that straightens one scene's own curved things (a bent
-                sheet, a curved facade the significance test let through) predicts the other
-                photos' lines no better, where alternate lines would carry the same bend into both
-                halves. On the real sets and the renders, whose extensions are strong lenses', the
-                two splits give the same estimates; on re-lensed action-camera photos of mild lenses
-                (doc/accuracy.md) the photos' split is the one that follows the lens. */
-                std::vector<DetectedLine> half[2];
-                {
-                    int extPhotos = 0;
-                    for (const ImageLines& im : ext)
-                        extPhotos += !im.lines.empty();
-                    size_t j = 0;
-                    int photo = 0;
-                    for (const ImageLines& im : ext)
-                    {
-                        for (size_t k = 0; k < im.lines.size(); ++k, ++j)
-                            half[extPhotos >= 2 ? photo % 2 : j % 2].push_back(lines[j]);
-                        photo += !im.lines.empty();
-                    }
-                }
+                the long ones (8 photos of the action camera: 114 of 202). */
                 /* For a lens that is not strong barrel the cross-validation runs when the corners
                 refuse the term too, and the term is kept if the held-out lines want it beyond
                 chance there (z > kSinglePhotoSecondTermZ, the bar at which one photo keeps it at
@@ -1022,30 +1054,11 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                 strong lens's lines want the term as a rule, since one parameter cannot follow it
                 (its floor), so there the corner bound still decides and a refused term is not
                 cross-validated: keeping it on the same terms flagged 7 of fisheye640's 11 photos
-                within their bound and 3 of gopro_hero3's 13, past the verdict's 1 in 5. The two
-                folds are independent fits, run side by side; their gains are combined in fold
-                order. */
-                std::vector<double> foldGain[2];
-                bool foldRanOff[2] = { false, false };
-                parallel_for_(Range(0, 2), [&](const Range& folds) {
-                    for (int f = folds.start; f < folds.end; ++f)
-                    {
-                        const RefinementResult a = refineK1(half[f], refined.p);
-                        const RefinementResult b = refineDivisionModelCeres(thinnedForFit(half[f]), res.model, size,
-                                                                            extendedKind, params, 0.0, false,
-                                                                            searchRadius);
-                        foldRanOff[f] = runsOff(b.model);
-                        for (const DetectedLine& l : half[1 - f])
-                            if (l.points.size() >= 2)
-                                foldGain[f].push_back(
-                                    (lineStraightnessError(l, a.model) - lineStraightnessError(l, b.model)) *
-                                    (double)l.points.size());
-                    }
-                });
-                std::vector<double> gain = foldGain[0];
-                gain.insert(gain.end(), foldGain[1].begin(), foldGain[1].end());
-                const bool foldsFitted = !foldRanOff[0] && !foldRanOff[1];
-                const double z = signedRankZ(gain);
+                within their bound and 3 of gopro_hero3's 13, past the verdict's 1 in 5. */
+                bool foldsFitted = false;
+                const double z = heldOutGainZ(ext, lines, extendedKind, res.model,
+                                              [&](const std::vector<DetectedLine>& half) { return refineK1(half, refined.p); },
+                                              foldsFitted);
                 keep = foldsFitted && (determined ? z > minGainZ : z > kSinglePhotoSecondTermZ);
             }
         }
