@@ -1093,6 +1093,58 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
                                       params.maxIterations));
 
+    /* The centre of a lens that is not strong barrel, in a joint estimate (kJointCentreZ): the model
+    the rule kept so far (k1, or k1 and k2 about the image centre) against k1k2-center, fitted from it
+    to the lines associated at p0. Kept where it is determined, predicts the held-out photos' lines
+    better than the model it extends, significantly, and does not run off. */
+    if (mayExtend && !strongBarrel && photosWithLines >= kSecondTermPhotos)
+    {
+        const int baseKind = out.modelKind;
+        const DivisionModel base = out.chosen.model;
+        std::vector<ImageLines> ext = associatedAtP0;
+        int iterations = 0;
+        RefinementResult res = fitExtended(MODEL_K1K2_CENTER, base, ext, iterations);
+        std::vector<DetectedLine> lines = pooled(ext);
+        const double extRMax = radiusAbout(res.model.center);
+        if (std::isfinite(res.p) && !runsOff(res.model) && res.model.isOneToOne(extRMax) && !lines.empty())
+        {
+            res.error = straightnessError(lines, res.model);
+            res.iterations = iterations;
+            res.error0 = straightnessError(lines, model0);
+            refitAt(lines, res.model);
+            Stage3Outcome trial = out;
+            trial.chosen = res;
+            trial.modelKind = MODEL_K1K2_CENTER;
+            trial.rMax = extRMax;
+            extendedUncertainty(trial, lines, correlation);
+            bool foldsFitted = false;
+            const double z =
+                trial.cornerStd > kMaxExtendedCornerStd
+                    ? 0.0
+                    : heldOutGainZ(ext, lines, MODEL_K1K2_CENTER, res.model,
+                                   [&](const std::vector<DetectedLine>& half) {
+                                       return baseKind == MODEL_K1
+                                                  ? refineK1(half, refined.p)
+                                                  : refineDivisionModelCeres(thinnedForFit(half), base, size, baseKind,
+                                                                             params, 0.0, false, searchRadius);
+                                   },
+                                   foldsFitted);
+            if (foldsFitted && z > kJointCentreZ)
+            {
+                if (!res.converged)
+                    out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
+                                                  params.maxIterations));
+                images = std::move(ext);
+                extendedMeasured = trial;
+                out.ceres = res;
+                out.chosen = res;
+                out.modelKind = MODEL_K1K2_CENTER;
+                out.producedBy = REFINE_CERES;
+                out.rMax = extRMax;
+            }
+        }
+    }
+
     // The final lines, fitted at the model, with their Hough votes.
     for (ImageLines& im : images)
         refitAt(im.lines, out.chosen.model);

@@ -77,6 +77,15 @@ is not strong barrel, in one photo or several, where its corners are not determi
 (kMaxExtendedCornerStd): lines that tell the models apart beyond chance show the one-parameter
 model's bias, and the verdict flags the model by its corners (refineStage3). */
 const double kSinglePhotoSecondTermZ = 1.96;
+/** A joint estimate of a lens that is not strong barrel frees the centre too where the held-out
+photos' lines prefer it beyond chance: the signed-rank z of their gains over the model without it
+above this, a one-sided test at 2.5 %, as for one photo's second term. A camera's optical axis
+misses the image centre by a few pixels to a few percent of the frame (a 640x480 stereo pair:
+22 px and 13 px), which a fixed centre turns into an error of p that several photos' lines see.
+But a mild lens moves its lines little for a move of its centre, so the centre's own noise there
+is large beside the bias it removes: a lens centred exactly (re-lensed photos) gained nothing and
+lost up to 0.3 px whenever the z merely leaned positive. */
+const double kJointCentreZ = 1.96;
 /** A strong lens's extended model replaces the one-parameter one only while one standard deviation
 of it moves no corner by more than this (px): the verdict's bound on a model's uncertainty
 (estimate_confidence.cpp), so the second term never trades the one-parameter model's bias for an

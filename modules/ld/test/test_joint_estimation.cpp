@@ -265,14 +265,15 @@ double cornerDistance(const DivisionModel& a, const DivisionModel& b, Size size)
 }
 
 //! Four scenes through one lens of parameter @p p and second coefficient k2 r_max^4 = @p k2n about
-//! the image centre, with light noise.
-std::vector<Mat> fourScenes(double p, double k2n, DivisionModel& truth)
+//! the image centre, or about the image centre moved by @p shift, with light noise.
+std::vector<Mat> fourScenes(double p, double k2n, DivisionModel& truth, Point2d shift = Point2d())
 {
     std::vector<Mat> images;
     int seed = 21;
     for (int kind : { SCENE_FACADE, SCENE_CHECKERBOARD, SCENE_SEGMENTS, SCENE_FACADE })
     {
         SyntheticSceneParams sp(kind, Size(640, 480), p, 2.0, seed++);
+        sp.center = imageCenter(sp.size) + shift;
         sp.k2 = k2n / std::pow(maxRadius(sp.size, imageCenter(sp.size)), 4);
         images.push_back(renderDistortedScene(sp, truth));
     }
@@ -303,6 +304,35 @@ TEST(JointEstimation, AMildLensGetsItsSecondTermAcrossPhotos)
     const DivisionModel m1 = estimateDivisionModelJoint(images, one, &r1);
     EXPECT_EQ(r1.joint.fittedModel, MODEL_K1);
     EXPECT_GT(cornerDistance(m1, truth, images[0].size()), 3.0);
+}
+
+// A mild lens whose optical axis misses the image centre by 6 % of r_max (the left camera of
+// OpenCV's stereo samples: 22 px in 640x480, doc/accuracy.md): over several photos the default
+// frees the centre (kJointCentreZ) and finds it, and the corners follow the truth, which the model
+// about the image centre misses. Over the same scenes through a lens centred exactly, the centre
+// stays the image's.
+TEST(JointEstimation, AnOffCentreMildLensGetsItsCentreAcrossPhotos)
+{
+    if (!haveCeresRefinement())
+        GTEST_SKIP() << "this build of ld has no Ceres: the free centre needs it";
+    DivisionModel truth;
+    const std::vector<Mat> images = fourScenes(0.25, 0.0, truth, Point2d(20, -12));
+    ASSERT_GT(truth.k1 * std::pow(maxRadius(images[0].size(), truth.center), 2), cv::ld::detail::kStrongBarrelKappa);
+    JointEstimationReport report;
+    const DivisionModel m = estimateDivisionModelJoint(images, EstimationParams(), &report);
+    EXPECT_EQ(report.joint.fittedModel, MODEL_K1K2_CENTER);
+    EXPECT_LT(cv::norm(m.center - truth.center), 4.0) << m.center << " for " << truth.center;
+    EXPECT_LT(cornerDistance(m, truth, images[0].size()), 1.0);
+    EstimationParams fixedCentre;
+    fixedCentre.model = MODEL_K1K2;
+    const DivisionModel mFixed = estimateDivisionModelJoint(images, fixedCentre);
+    EXPECT_GT(cornerDistance(mFixed, truth, images[0].size()), 2.0 * cornerDistance(m, truth, images[0].size()));
+
+    const std::vector<Mat> centred = fourScenes(0.25, 0.0, truth);
+    JointEstimationReport r;
+    const DivisionModel c = estimateDivisionModelJoint(centred, EstimationParams(), &r);
+    EXPECT_EQ(c.center, truth.center) << "fitted " << r.joint.fittedModel;
+    EXPECT_NEAR(r.joint.p, 0.25, 0.01);
 }
 
 // A lens that is the paper's model exactly gains nothing from the term: whichever model the
