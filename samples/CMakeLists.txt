@@ -48,7 +48,8 @@ endif()
 # The accuracy benchmark on real lenses with a calibrated truth (doc/accuracy.md), and the
 # figures it computes as a small library that the real-lens accuracy tests share.
 find_package(OpenCV 4 REQUIRED COMPONENTS calib3d)
-add_library(ld_realgt_eval STATIC realgt_eval.cpp realgt_eval.hpp relens.cpp relens.hpp)
+add_library(ld_realgt_eval STATIC realgt_eval.cpp realgt_eval.hpp relens.cpp relens.hpp
+  calibrate_set.cpp calibrate_set.hpp)
 target_include_directories(ld_realgt_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ld_realgt_eval PUBLIC ld opencv_calib3d)
 add_executable(ld_eval_real ld_eval_real.cpp)
@@ -56,9 +57,12 @@ target_link_libraries(ld_eval_real PRIVATE ld_realgt_eval opencv_imgcodecs)
 # A calibrated set seen through another lens (relens.hpp): lenses the project has no photos of.
 add_executable(ld_make_relensed_set ld_make_relensed_set.cpp cli_options.cpp cli_options.hpp)
 target_link_libraries(ld_make_relensed_set PRIVATE ld_realgt_eval opencv_imgcodecs)
+# A realgt set from anyone's chessboard photos (calibrate_set.hpp): a truth to measure ld on that camera.
+add_executable(ld_make_realgt ld_make_realgt.cpp cli_options.cpp cli_options.hpp)
+target_link_libraries(ld_make_realgt PRIVATE ld_realgt_eval opencv_imgcodecs)
 
 # --version of every program: the project's version.
-foreach(t ld_correct ld_video ld_eval_real ld_make_relensed_set)
+foreach(t ld_correct ld_video ld_eval_real ld_make_relensed_set ld_make_realgt)
   if(TARGET ${t})
     target_compile_definitions(${t} PRIVATE LD_VERSION="${PROJECT_VERSION}")
   endif()

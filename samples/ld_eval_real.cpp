@@ -4,6 +4,7 @@
 // with ld (or one joint model per set) and prints the figures of the set's README: whole-image
 // error, the floor (best one-parameter division model), no correction, pattern straightness.
 // doc/accuracy.md holds its figures and the command that made them.
+#include "calibrate_set.hpp"
 #include "realgt_eval.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -28,7 +29,7 @@ using namespace ld_realgt;
 
 const char* kUsage =
     "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
-    "                    [--one-parameter] [--scale S]\n"
+    "                    [--one-parameter] [--scale S] [--truth-spread]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -46,6 +47,11 @@ const char* kUsage =
     "  --one-parameter  with --model k1, no second term for any lens (ld_correct's --one-parameter)\n"
     "  --scale S   the same lens in photos resized by S (INTER_AREA to shrink, INTER_CUBIC to grow),\n"
     "              the truth's camera matrix and corners scaled with them; errors in the new pixels\n"
+    "  --truth-spread  also how far each set's truth is determined by its own views: gt.json's\n"
+    "              camera model calibrated again from its corners (OpenCV), once with every used\n"
+    "              view and once without each; the leave-one-out differences (figure 1 between two\n"
+    "              truths) and their jackknife standard error, in px: an estimate's error below\n"
+    "              about twice that cannot be told from the truth's own uncertainty\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 
@@ -57,6 +63,7 @@ struct Options
     int model = ld::MODEL_K1;
     bool oneParameter = false;
     double scale = 1.0;
+    bool truthSpread = false;
 };
 
 bool parse(int argc, char** argv, Options& o)
@@ -101,6 +108,8 @@ bool parse(int argc, char** argv, Options& o)
         }
         else if (a == "--one-parameter")
             o.oneParameter = true;
+        else if (a == "--truth-spread")
+            o.truthSpread = true;
         else if (a == "--model")
         {
             const std::string v = value();
@@ -150,6 +159,21 @@ int evaluateSet(const std::string& dir, const Options& o)
     std::printf("\n== %s (%dx%d): floor %.2f px (kappa %.3f, p %.3f), no correction %.2f px\n", truth.name.c_str(),
                 truth.imageSize.width, truth.imageSize.height, floor.error.rmsPx, kappaOf(floor.model, truth.imageSize),
                 floor.model.pForImage(truth.imageSize), none.rmsPx);
+    if (o.truthSpread)
+    {
+        try
+        {
+            const TruthSpread s = truthSpread(truth);
+            std::printf("truth %s: %s calibrated again from its corners, %.3f px from gt.json's; without one view of %d: "
+                        "median %.3f px, worst %.3f px (%s); jackknife %.3f px\n",
+                        truth.name.c_str(), s.model.c_str(), s.recalibrated, s.views, s.medianPx, s.worstPx,
+                        s.worstView.c_str(), s.jackknifePx);
+        }
+        catch (const std::runtime_error& e)
+        {
+            std::printf("truth %s: its spread cannot be measured (%s)\n", truth.name.c_str(), e.what());
+        }
+    }
     std::printf("%-28s %5s %6s %7s %5s %6s %5s %15s %5s %7s %6s %6s %5s %5s %5s %s\n", "photo", "p0", "p", "kappa",
                 "lines", "error", "valid", "straight raw>ld", "truth", "board_p", "p_std", "corner", "agree", "reach",
                 "peak", "reliable");

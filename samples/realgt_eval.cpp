@@ -203,6 +203,8 @@ TruthSet TruthSet::load(const std::string& folder)
     if (model != "fisheye" && model != "pinhole")
         malformed(file, "'model' must be \"fisheye\" or \"pinhole\", got \"" + model + "\"");
     t.fisheye = model == "fisheye";
+    if (!root["model_variant"].empty() && root["model_variant"].isString())
+        t.variant = (std::string)root["model_variant"];
     const FileNode k = root["K"];
     if (k.empty() || !k.isSeq() || k.size() != 3)
         malformed(file, "'K' must be a 3x3 list of lists");
@@ -460,6 +462,54 @@ double median(std::vector<double> v)
     std::sort(v.begin(), v.end());
     const size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void writeTruth(const TruthSet& t, const std::string& file, const std::string& lens)
+{
+    std::ofstream o(file);
+    if (!o)
+        throw std::runtime_error(file + ": cannot be written");
+    auto num = [](double v) { return format("%.17g", v); };
+    auto quoted = [](const std::string& s) {
+        std::string q = "\"";
+        for (char ch : s)
+            q += ch == '"' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
+        return q + "\"";
+    };
+    int cols = 0, rows = 0;
+    for (const Photo& p : t.photos)
+        if (p.cols > 0 && !p.corners.empty())
+        {
+            cols = p.cols;
+            rows = (int)p.corners.size() / p.cols;
+            break;
+        }
+    o << "{\n  \"set\": " << quoted(t.name) << ",\n  \"lens\": " << quoted(lens) << ",\n";
+    o << "  \"image_size\": [" << t.imageSize.width << ", " << t.imageSize.height << "],\n";
+    o << "  \"model\": \"" << (t.fisheye ? "fisheye" : "pinhole") << "\",\n";
+    if (!t.variant.empty())
+        o << "  \"model_variant\": " << quoted(t.variant) << ",\n";
+    o << "  \"K\": [";
+    for (int r = 0; r < 3; ++r)
+        o << (r ? ", " : "") << "[" << num(t.K(r, 0)) << ", " << num(t.K(r, 1)) << ", " << num(t.K(r, 2)) << "]";
+    o << "],\n  \"dist\": [";
+    for (size_t i = 0; i < t.dist.size(); ++i)
+        o << (i ? ", " : "") << num(t.dist[i]);
+    o << "],\n  \"rms\": " << num(t.rms) << ",\n  \"views\": " << t.photos.size() << ",\n";
+    o << "  \"pattern\": {\"kind\": \"chessboard\", \"size\": [" << cols << ", " << rows << "]},\n";
+    o << "  \"coverage_radius_fraction\": " << num(t.coverageFraction) << ",\n  \"images\": [\n";
+    for (size_t i = 0; i < t.photos.size(); ++i)
+    {
+        const Photo& p = t.photos[i];
+        o << "    {\"file\": " << quoted(p.file) << ", \"used\": " << (p.used ? "true" : "false")
+          << ", \"view_rms\": " << num(p.viewRms) << ", \"corners\": [";
+        for (size_t k = 0; k < p.corners.size(); ++k)
+            o << (k ? ", " : "") << "[" << num(p.corners[k].x) << ", " << num(p.corners[k].y) << "]";
+        o << "]}" << (i + 1 < t.photos.size() ? "," : "") << "\n";
+    }
+    o << "  ]\n}\n";
+    if (!o)
+        throw std::runtime_error(file + ": cannot be written");
 }
 
 } // namespace ld_realgt

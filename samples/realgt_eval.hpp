@@ -30,6 +30,7 @@ struct TruthSet
     std::string name, folder;
     cv::Size imageSize;
     bool fisheye = false;  //!< cv::fisheye model (k1..k4); otherwise the pinhole model of dist
+    std::string variant;   //!< gt.json's model_variant (pinhole5, rational, fisheye...; may be empty)
     cv::Matx33d K;
     std::vector<double> dist;
     double coverageFraction = 1.0; //!< where the calibration corners reach (of the farthest corner)
@@ -102,6 +103,10 @@ photo's own pattern straightest (figure 3 minimised): what the chessboard alone 
 distortion where it lies. An estimate from lines that agrees with it, but not with the truth,
 reads the photo correctly: the board bends, or the lens is no one-parameter model there. */
 double patternKappa(const Photo& photo, cv::Size imageSize);
+
+/** Writes @p truth as `file` (gt.json) in the realgt format; @p lens describes the lens in words.
+Throws std::runtime_error when the file cannot be written. */
+void writeTruth(const TruthSet& truth, const std::string& file, const std::string& lens);
 
 //! Median of a list (the mean of the two middle values for an even count); NaN when empty.
 double median(std::vector<double> v);

@@ -183,6 +183,7 @@ Relensing relens(const TruthSet& source, const TargetLens& lens)
     t.name = source.name + "_relensed";
     t.imageSize = size;
     t.fisheye = false;
+    t.variant = "pinhole3"; // k1 and k2 alone
     t.rms = source.rms;
     t.K = Matx33d(f, 0, c.x, 0, f, c.y, 0, 0, 1);
     t.dist = { lens.k1, lens.k2, 0, 0, 0 };
@@ -260,51 +261,6 @@ Mat relensPhoto(const Relensing& r, const Mat& photo)
     Mat out;
     remap(photo, out, r.mapX, r.mapY, INTER_CUBIC, BORDER_REPLICATE);
     return out;
-}
-
-void writeTruth(const TruthSet& t, const std::string& file, const std::string& lens)
-{
-    std::ofstream o(file);
-    if (!o)
-        throw std::runtime_error(file + ": cannot be written");
-    auto num = [](double v) { return format("%.17g", v); };
-    auto quoted = [](const std::string& s) {
-        std::string q = "\"";
-        for (char ch : s)
-            q += ch == '"' || ch == '\\' ? std::string("\\") + ch : std::string(1, ch);
-        return q + "\"";
-    };
-    int cols = 0, rows = 0;
-    for (const Photo& p : t.photos)
-        if (p.cols > 0 && !p.corners.empty())
-        {
-            cols = p.cols;
-            rows = (int)p.corners.size() / p.cols;
-            break;
-        }
-    o << "{\n  \"set\": " << quoted(t.name) << ",\n  \"lens\": " << quoted(lens) << ",\n";
-    o << "  \"image_size\": [" << t.imageSize.width << ", " << t.imageSize.height << "],\n";
-    o << "  \"model\": \"pinhole\",\n  \"model_variant\": \"radial k1 k2\",\n  \"K\": [";
-    for (int r = 0; r < 3; ++r)
-        o << (r ? ", " : "") << "[" << num(t.K(r, 0)) << ", " << num(t.K(r, 1)) << ", " << num(t.K(r, 2)) << "]";
-    o << "],\n  \"dist\": [";
-    for (size_t i = 0; i < t.dist.size(); ++i)
-        o << (i ? ", " : "") << num(t.dist[i]);
-    o << "],\n  \"rms\": " << num(t.rms) << ",\n  \"views\": " << t.photos.size() << ",\n";
-    o << "  \"pattern\": {\"kind\": \"chessboard\", \"size\": [" << cols << ", " << rows << "]},\n";
-    o << "  \"coverage_radius_fraction\": " << num(t.coverageFraction) << ",\n  \"images\": [\n";
-    for (size_t i = 0; i < t.photos.size(); ++i)
-    {
-        const Photo& p = t.photos[i];
-        o << "    {\"file\": " << quoted(p.file) << ", \"used\": " << (p.used ? "true" : "false")
-          << ", \"view_rms\": " << num(p.viewRms) << ", \"corners\": [";
-        for (size_t k = 0; k < p.corners.size(); ++k)
-            o << (k ? ", " : "") << "[" << num(p.corners[k].x) << ", " << num(p.corners[k].y) << "]";
-        o << "]}" << (i + 1 < t.photos.size() ? "," : "") << "\n";
-    }
-    o << "  ]\n}\n";
-    if (!o)
-        throw std::runtime_error(file + ": cannot be written");
 }
 
 } // namespace ld_realgt

@@ -45,10 +45,6 @@ Relensing relens(const TruthSet& source, const TargetLens& lens);
 //! One source photo through the new lens (bicubic).
 cv::Mat relensPhoto(const Relensing& r, const cv::Mat& photo);
 
-//! Writes @p truth as `file` (gt.json) in the realgt format; @p lens describes the lens in words. Its
-//! `rms` is the source calibration's: the new truth is exact, but the content is straight only to that.
-void writeTruth(const TruthSet& truth, const std::string& file, const std::string& lens);
-
 } // namespace ld_realgt
 
 #endif

@@ -188,6 +188,19 @@ if(TARGET ld_make_relensed_set)
   ld_cli_test(relens_not_a_set ARGS --rc 1 --stderr "${W}/no_set/gt.json: cannot be read \\(is ${W}/no_set a realgt set\\?\\)"
     --absent ${W}/relens_out -- ${RELENS} ${W}/no_set ${W}/relens_out)
 endif()
+# ld_make_realgt's errors (its calibrations are tested by ld_test_realgt: RealgtCalibration)
+if(TARGET ld_make_realgt)
+  set(MKGT $<TARGET_FILE:ld_make_realgt>)
+  ld_cli_test(make_realgt_no_folder ARGS --rc 2 --stderr "a folder of chessboard photos is needed" -- ${MKGT})
+  ld_cli_test(make_realgt_bad_pattern ARGS --rc 2
+    --stderr "--pattern must be COLSxROWS inner corners, each from 2 to 100, got '9by6'" -- ${MKGT} ${IN} --pattern 9by6)
+  ld_cli_test(make_realgt_bad_model ARGS --rc 2
+    --stderr "--model must be auto, pinhole3, pinhole4, pinhole5, rational or fisheye, got 'k1'" -- ${MKGT} ${IN} --model k1)
+  ld_cli_test(make_realgt_not_a_folder ARGS --rc 1 --stderr "${IN}/cam_0.png is not a folder" -- ${MKGT} ${IN}/cam_0.png)
+  ld_cli_test(make_realgt_no_boards ARGS --rc 3 --absent ${IN}/gt.json
+    --stderr "the board was found in 0 of [0-9]+ photos in ${IN}[;] a calibration needs at least 3"
+    -- ${MKGT} ${IN} --pattern 13x11)
+endif()
 # a boolean parameter's switch (it turns it off) is an option like the others
 ld_cli_test(one_parameter ARGS --json -
   --expect "d['fitted_model'] == 'k1' and near(d['model']['p'], 0.73, 0.01)"
