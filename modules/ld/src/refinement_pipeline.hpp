@@ -80,8 +80,8 @@ const double kSinglePhotoSecondTermZ = 1.96;
 /** A joint estimate of a lens that is not strong barrel frees the centre too where the held-out
 photos' lines prefer it beyond chance: the signed-rank z of their gains over the model without it
 above this, a one-sided test at 2.5 %, as for one photo's second term. A camera's optical axis
-misses the image centre by a few pixels to a few percent of the frame (a 640x480 stereo pair:
-22 px and 13 px), which a fixed centre turns into an error of p that several photos' lines see.
+misses the image centre by a few pixels to a few percent of the frame (OpenCV's 640x480 stereo
+samples: 23 px and 11 px), which a fixed centre turns into an error of p that several photos' lines see.
 But a mild lens moves its lines little for a move of its centre, so the centre's own noise there
 is large beside the bias it removes: a lens centred exactly (re-lensed photos) gained nothing and
 lost up to 0.3 px whenever the z merely leaned positive. */
@@ -153,7 +153,9 @@ which are kept when they are determined (corner uncertainty at most kMaxExtended
 predict held-out lines better than one parameter does (cross-validation) and the fit does not run
 off; so is any other lens, with k2 about the image centre, on the same terms over kSecondTermPhotos
 images or more and in one image when its held-out lines want it significantly
-(kSinglePhotoSecondTermZ), and, determined or not, wherever they want it that much;
+(kSinglePhotoSecondTermZ), and, determined or not, wherever they want it that much; a joint
+estimate of such a lens then tries the centre as well, kept where determined and wanted at
+kJointCentreZ;
 Stage3Outcome::automaticModel says the rule ran. With @p searchFurther, a refinement that runs
 past the end of a searched range that
 could still grow (below kMaxSearchedP) returns at once with searchFurtherTo set, instead of

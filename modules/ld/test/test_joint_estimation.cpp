@@ -307,7 +307,7 @@ TEST(JointEstimation, AMildLensGetsItsSecondTermAcrossPhotos)
 }
 
 // A mild lens whose optical axis misses the image centre by 6 % of r_max (the left camera of
-// OpenCV's stereo samples: 22 px in 640x480, doc/accuracy.md): over several photos the default
+// OpenCV's stereo samples: 23 px in 640x480, doc/accuracy.md): over several photos the default
 // frees the centre (kJointCentreZ) and finds it, and the corners follow the truth, which the model
 // about the image centre misses. Over the same scenes through a lens centred exactly, the centre
 // stays the image's.
