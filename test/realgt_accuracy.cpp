@@ -6,6 +6,7 @@
 
 #include "fisheye_room.hpp"
 #include "realgt_eval.hpp"
+#include "realgt_test_data.hpp"
 #include "relens.hpp"
 
 #include <opencv2/imgcodecs.hpp>
@@ -27,14 +28,7 @@ using namespace ld_realgt;
 
 std::string setFolder(const std::string& name)
 {
-    const char* dir = std::getenv("LD_TEST_DATA");
-    if (!dir || !*dir)
-        return "";
-    std::string d = std::string(dir) + "/realgt/" + name;
-    struct stat st;
-    if (stat((d + "/gt.json").c_str(), &st) != 0 && dir[0] != '/')
-        d = std::string(LD_SOURCE_DIR) + "/" + d;
-    return stat((d + "/gt.json").c_str(), &st) == 0 ? d : "";
+    return realgtSetFolder(name);
 }
 
 struct SetRun

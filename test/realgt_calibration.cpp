@@ -4,6 +4,7 @@
 
 #include "calibrate_set.hpp"
 #include "realgt_eval.hpp"
+#include "realgt_test_data.hpp"
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -12,7 +13,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/stat.h>
 #include <unistd.h>
 
 namespace {
@@ -164,17 +164,6 @@ TEST(RealgtCalibration, MakeRealgtWritesTheSetOfAFolder)
     fs::remove_all(dir);
 }
 
-std::string sharedSet(const std::string& name)
-{
-    const char* dir = std::getenv("LD_TEST_DATA");
-    if (!dir || !*dir)
-        return "";
-    std::string d = std::string(dir) + "/realgt/" + name;
-    struct stat st;
-    if (stat((d + "/gt.json").c_str(), &st) != 0 && dir[0] != '/')
-        d = std::string(LD_SOURCE_DIR) + "/" + d;
-    return stat((d + "/gt.json").c_str(), &st) == 0 ? d : "";
-}
 
 // The shared sets' truths are OpenCV calibrations of their own corners: made again from those
 // corners with their own model they come back to within a thousandth of a pixel, and their
@@ -189,7 +178,7 @@ TEST(RealgtCalibration, TheSharedTruthsAreRecalibratedFromTheirCorners)
     } sets[] = { { "gopro_hero3", "fisheye", 0.5 }, { "fisheye640", "rational", 5.0 }, { "webcam960", "pinhole5", 0.6 } };
     for (const auto& s : sets)
     {
-        const std::string folder = sharedSet(s.name);
+        const std::string folder = realgtSetFolder(s.name);
         if (folder.empty())
             GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/" << s.name << ": skipped";
         SCOPED_TRACE(s.name);
@@ -210,7 +199,7 @@ TEST(RealgtCalibration, TheSharedTruthsAreRecalibratedFromTheirCorners)
 // truth found them, to a fraction of a pixel.
 TEST(RealgtCalibration, TheBoardFinderAgreesWithTheSharedCorners)
 {
-    const std::string folder = sharedSet("gopro_hero3");
+    const std::string folder = realgtSetFolder("gopro_hero3");
     if (folder.empty())
         GTEST_SKIP() << "LD_TEST_DATA is not set or has no realgt/gopro_hero3: skipped";
     const TruthSet truth = TruthSet::load(folder);

@@ -988,6 +988,18 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         fitted = !foldRanOff[0] && !foldRanOff[1];
         return signedRankZ(gain);
     };
+    // An extended model of @p kind, fitted to the lines @p ext, becomes the outcome.
+    auto adopt = [&](const RefinementResult& res, int kind, double extRMax, std::vector<ImageLines>& ext) {
+        if (!res.converged)
+            out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
+                                          params.maxIterations));
+        images = std::move(ext);
+        out.ceres = res;
+        out.chosen = res;
+        out.modelKind = kind;
+        out.producedBy = REFINE_CERES;
+        out.rMax = extRMax;
+    };
     // the uncertainty of the extended model the rule chose, measured for the choice (below)
     std::optional<Stage3Outcome> extendedMeasured;
     if (extendedKind != MODEL_K1)
@@ -1076,17 +1088,9 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         }
         else
         {
-            if (!res.converged)
-                out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
-                                              params.maxIterations));
-            images = std::move(ext);
             if (mayExtend)
                 extendedMeasured = trial;
-            out.ceres = res;
-            out.chosen = res;
-            out.modelKind = extendedKind;
-            out.producedBy = REFINE_CERES;
-            out.rMax = extRMax;
+            adopt(res, extendedKind, extRMax, ext);
         }
     }
     else if (!out.ceres.converged && out.ceres.iterations > 0)
@@ -1131,16 +1135,8 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
                                    foldsFitted);
             if (foldsFitted && z > kJointCentreZ)
             {
-                if (!res.converged)
-                    out.warnings.push_back(format("the Ceres refinement stopped at max-iterations (%d) before converging",
-                                                  params.maxIterations));
-                images = std::move(ext);
                 extendedMeasured = trial;
-                out.ceres = res;
-                out.chosen = res;
-                out.modelKind = MODEL_K1K2_CENTER;
-                out.producedBy = REFINE_CERES;
-                out.rMax = extRMax;
+                adopt(res, MODEL_K1K2_CENTER, extRMax, ext);
             }
         }
     }
