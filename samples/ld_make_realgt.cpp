@@ -66,7 +66,8 @@ int main(int argc, char** argv)
     CameraModel model = CameraModel::Pinhole5;
     bool autoModel = true;
     bool overwrite = false;
-    cli::Arguments args(argc, argv, "ld_make_realgt", "ld_make_realgt " LD_VERSION, [] { std::fputs(kUsage, stdout); });
+    cli::Arguments args(argc, argv, "ld_make_realgt", "ld_make_realgt " LD_VERSION " (ld: a realgt truth from chessboard photos)",
+                        [] { std::fputs(kUsage, stdout); });
     while (args.next())
     {
         if (args.positional())

@@ -104,7 +104,7 @@ if(TARGET ld_eval_real)
 endif()
 
 # ---- programs that behave: --version, ld_video checks its output first, no back-end chatter -------
-foreach(prog ld_correct ld_video ld_eval_real)
+foreach(prog ld_correct ld_video ld_eval_real ld_make_realgt)
   if(TARGET ${prog})
     ld_cli_test(version_${prog} ARGS --stdout "^${prog} ${PROJECT_VERSION} " -- $<TARGET_FILE:${prog}> --version)
   endif()
