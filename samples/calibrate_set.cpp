@@ -261,52 +261,6 @@ CameraModel chooseCameraModel(const TruthSet& views, Size pattern, std::vector<H
     return order[best];
 }
 
-double truthDifference(const TruthSet& a, const TruthSet& b)
-{
-    // a's covered grid points (its principal point, its coverage), as figure 1 keeps them
-    std::vector<Point2d> grid;
-    const int nx = 40, ny = 30;
-    const Point2d pp(a.K(0, 2), a.K(1, 2));
-    double farthest = 0;
-    for (Point2d c : { Point2d(0, 0), Point2d(a.imageSize.width - 1, 0), Point2d(0, a.imageSize.height - 1),
-                       Point2d(a.imageSize.width - 1, a.imageSize.height - 1) })
-        farthest = std::max(farthest, norm(c - pp));
-    for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i)
-        {
-            const Point2d g((a.imageSize.width - 1) * i / double(nx - 1), (a.imageSize.height - 1) * j / double(ny - 1));
-            if (norm(g - pp) <= a.coverageFraction * farthest)
-                grid.push_back(g);
-        }
-    if (grid.size() < 8)
-        return std::numeric_limits<double>::infinity();
-    const std::vector<Point2d> ua = a.undistort(grid), ub = b.undistort(grid);
-    std::vector<Point2f> src, dst;
-    for (size_t i = 0; i < grid.size(); ++i)
-        if (std::isfinite(ua[i].x + ua[i].y + ub[i].x + ub[i].y))
-        {
-            src.emplace_back((float)ub[i].x, (float)ub[i].y);
-            dst.emplace_back((float)ua[i].x, (float)ua[i].y);
-        }
-    if (src.size() < 8)
-        return std::numeric_limits<double>::infinity();
-    const Mat H = findHomography(src, dst, 0);
-    if (H.empty())
-        return std::numeric_limits<double>::infinity();
-    std::vector<Point2f> mapped;
-    perspectiveTransform(src, mapped, H);
-    double ss = 0;
-    Rect2f boxPhoto = boundingRect(std::vector<Point2f>(grid.begin(), grid.end())), boxTruth = boundingRect(dst);
-    for (size_t i = 0; i < mapped.size(); ++i)
-    {
-        const Point2f d = mapped[i] - dst[i];
-        ss += (double)d.x * d.x + (double)d.y * d.y;
-    }
-    const double truthDiagonal = std::hypot(boxTruth.width, boxTruth.height);
-    const double scale = truthDiagonal > 0 ? std::hypot(boxPhoto.width, boxPhoto.height) / truthDiagonal : 1.0;
-    return scale * std::sqrt(ss / mapped.size());
-}
-
 TruthSpread truthSpread(const TruthSet& truth)
 {
     TruthSpread s;

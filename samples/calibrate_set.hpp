@@ -62,11 +62,6 @@ the comparison, the one with the fewest coefficients extrapolates least). @p rep
 receives each variant's figures in that order. */
 CameraModel chooseCameraModel(const TruthSet& views, cv::Size pattern, std::vector<HeldOutError>* report = nullptr);
 
-/** Figure 1 of the realgt README between two truths of one camera: the grid points within @p a's
-coverage undistorted by both, the least-squares homography from @p b's to @p a's taken out, the
-RMS of what is left, at the photo's scale (px). */
-double truthDifference(const TruthSet& a, const TruthSet& b);
-
 /** How far a set's truth is determined by its own views: the truth made again from its corners
 with its model (which should reproduce it: `recalibrated`, px), then once without each used view
 (leave-one-out), each against the full recalibration. The jackknife standard error of the

@@ -129,16 +129,19 @@ double minimiseOverKappa(const std::function<double(double)>& cost, double lo, d
     return cost((a + b) / 2) < bestCost ? (a + b) / 2 : best;
 }
 
-ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
+/** Figure 1 from the covered grid points' corrected positions under some correction (@p corrected,
+one per point of @p g; a point the correction cannot undistort is not finite and left out): the
+least-squares homography to the truth's positions taken out, the RMS of what is left at the
+photo's scale. */
+ModelError errorOfCorrection(const GridTruth& g, const std::vector<Point2d>& corrected)
 {
     ModelError e;
     std::vector<Point2f> src, dst;
     for (size_t i = 0; i < g.photo.size(); ++i)
     {
-        if (!undistortable(model, g.photo[i]))
+        if (!std::isfinite(corrected[i].x) || !std::isfinite(corrected[i].y))
             continue;
-        const Point2d u = model.undistortPoint(g.photo[i]);
-        src.emplace_back((float)u.x, (float)u.y);
+        src.emplace_back((float)corrected[i].x, (float)corrected[i].y);
         dst.emplace_back((float)g.truth[i].x, (float)g.truth[i].y);
     }
     e.points = (int)src.size();
@@ -165,6 +168,16 @@ ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
     }
     e.rmsPx = g.scale * std::sqrt(ss / mapped.size());
     return e;
+}
+
+ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
+{
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    std::vector<Point2d> corrected;
+    corrected.reserve(g.photo.size());
+    for (const Point2d& p : g.photo)
+        corrected.push_back(undistortable(model, p) ? model.undistortPoint(p) : Point2d(nan, nan));
+    return errorOfCorrection(g, corrected);
 }
 
 } // namespace
@@ -323,6 +336,12 @@ std::vector<Point2d> TruthSet::project(const std::vector<Point2d>& rays) const
 ModelError wholeImageError(const TruthSet& truth, const ld::DivisionModel& model)
 {
     return errorOnGrid(gridTruth(truth), model);
+}
+
+double truthDifference(const TruthSet& a, const TruthSet& b)
+{
+    const GridTruth g = gridTruth(a);
+    return errorOfCorrection(g, b.undistort(g.photo)).rmsPx;
 }
 
 Floor divisionFloor(const TruthSet& truth, double minValid)

@@ -71,6 +71,10 @@ struct ModelError
 
 //! Figure 1 for a division model (pixel centres at integers, as ld's models are).
 ModelError wholeImageError(const TruthSet& truth, const cv::ld::DivisionModel& model);
+/** Figure 1 between two truths of one camera: the grid points within @p a's coverage undistorted by
+both, the least-squares homography from @p b's to @p a's taken out, the RMS of what is left at the
+photo's scale (px). */
+double truthDifference(const TruthSet& a, const TruthSet& b);
 
 /** Figure 2: the best one-parameter division model about the image centre, by minimising
 figure 1 over kappa = k1 r_max^2 (kappa < -1 puts the singular circle inside the frame, as for a
