@@ -24,14 +24,6 @@ const std::vector<std::pair<std::string, CameraModel>> kModels = {
 //! measured against; a coefficient that still moves then is one the views do not determine.
 const TermCriteria kCalibrationCriteria(TermCriteria::COUNT + TermCriteria::EPS, 200, 1e-12);
 
-double farthestCorner(Size size, Point2d from)
-{
-    double far = 0;
-    for (Point2d c : { Point2d(-0.5, -0.5), Point2d(size.width - 0.5, -0.5), Point2d(-0.5, size.height - 0.5),
-                       Point2d(size.width - 0.5, size.height - 0.5) })
-        far = std::max(far, norm(c - from));
-    return far;
-}
 
 } // namespace
 
@@ -169,9 +161,7 @@ TruthSet calibrate(const TruthSet& views, Size pattern, CameraModel model, int l
     t.dist.assign(D.ptr<double>(), D.ptr<double>() + D.total());
     if (model == CameraModel::Pinhole3 || model == CameraModel::Pinhole4)
         t.dist.resize(5, 0.0); // as OpenCV returns them; k3 (and p1, p2) at 0
-    // Each view's reprojection error, and how far the corners reach from the principal point.
-    const Point2d pp(t.K(0, 2), t.K(1, 2));
-    double reach = 0;
+    // Each view's reprojection error.
     for (size_t v = 0; v < which.size(); ++v)
     {
         std::vector<Point2d> projected;
@@ -184,11 +174,10 @@ TruthSet calibrate(const TruthSet& views, Size pattern, CameraModel model, int l
         {
             const Point2d d = projected[k] - imageD[v][k];
             ss += d.dot(d);
-            reach = std::max(reach, norm(imageD[v][k] - pp));
         }
         t.photos[which[v]].viewRms = std::sqrt(ss / projected.size());
     }
-    t.coverageFraction = reach / farthestCorner(t.imageSize, pp);
+    t.coverageFraction = cornerReachFraction(t);
     return t;
 }
 

@@ -29,7 +29,7 @@ using namespace ld_realgt;
 
 const char* kUsage =
     "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
-    "                    [--one-parameter] [--scale S] [--truth-spread]\n"
+    "                    [--one-parameter] [--scale S] [--truth-spread] [--within-corners]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -52,6 +52,9 @@ const char* kUsage =
     "              view and once without each; the leave-one-out differences (figure 1 between two\n"
     "              truths) and their jackknife standard error, in px: an estimate's error below\n"
     "              about twice that cannot be told from the truth's own uncertainty\n"
+    "  --within-corners  score only the grid points within the used corners' reach from the\n"
+    "              principal point, where gt.json states a wider coverage (a calibrated truth is\n"
+    "              extrapolated beyond its corners; a rendered or re-lensed one is not)\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 
@@ -64,6 +67,7 @@ struct Options
     bool oneParameter = false;
     double scale = 1.0;
     bool truthSpread = false;
+    bool withinCorners = false;
 };
 
 bool parse(int argc, char** argv, Options& o)
@@ -110,6 +114,8 @@ bool parse(int argc, char** argv, Options& o)
             o.oneParameter = true;
         else if (a == "--truth-spread")
             o.truthSpread = true;
+        else if (a == "--within-corners")
+            o.withinCorners = true;
         else if (a == "--model")
         {
             const std::string v = value();
@@ -154,11 +160,21 @@ int evaluateSet(const std::string& dir, const Options& o)
         std::fprintf(stderr, "ld_eval_real: %s\n", e.what());
         return 1;
     }
+    // A calibrated truth is extrapolated beyond its corners (README): say where gt.json's stated
+    // coverage goes further, and with --within-corners keep the figures inside them.
+    const double stated = truth.coverageFraction, reach = cornerReachFraction(truth);
+    const bool beyondCorners = reach > 0 && reach < stated - 0.01;
+    if (o.withinCorners && beyondCorners)
+        truth.coverageFraction = reach;
     const Floor floor = divisionFloor(truth);
     const ModelError none = wholeImageError(truth, ld::DivisionModel(0.0, ld::imageCenter(truth.imageSize)));
     std::printf("\n== %s (%dx%d): floor %.2f px (kappa %.3f, p %.3f), no correction %.2f px\n", truth.name.c_str(),
                 truth.imageSize.width, truth.imageSize.height, floor.error.rmsPx, kappaOf(floor.model, truth.imageSize),
                 floor.model.pForImage(truth.imageSize), none.rmsPx);
+    if (beyondCorners)
+        std::printf("note: gt.json's coverage_radius_fraction %.3f reaches beyond its used corners (%.3f of the farthest "
+                    "corner)%s\n",
+                    stated, reach, o.withinCorners ? ": the figures keep the points within the corners' reach" : "");
     if (o.truthSpread)
     {
         try

@@ -75,6 +75,17 @@ bool undistortable(const ld::DivisionModel& m, Point2d x)
     return den > 0.02 && r < m.monotonicRadius();
 }
 
+//! Distance from @p from to the farthest of the evaluation grid's corner points (the frame's corner
+//! pixels): the radius the coverage fraction is of.
+double farthestGridCorner(Size size, Point2d from)
+{
+    double farthest = 0;
+    for (Point2d c : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
+                       Point2d(size.width - 1, size.height - 1) })
+        farthest = std::max(farthest, norm(c - from));
+    return farthest;
+}
+
 //! Cached truth of the evaluation grid: the covered grid points and their truth positions.
 struct GridTruth
 {
@@ -87,11 +98,7 @@ GridTruth gridTruth(const TruthSet& t)
     GridTruth g;
     const std::vector<Point2d> grid = evaluationGrid(t.imageSize);
     const Point2d pp(t.K(0, 2), t.K(1, 2));
-    double farthest = 0;
-    for (Point2d c : { Point2d(0, 0), Point2d(t.imageSize.width - 1, 0), Point2d(0, t.imageSize.height - 1),
-                       Point2d(t.imageSize.width - 1, t.imageSize.height - 1) })
-        farthest = std::max(farthest, norm(c - pp));
-    const double limit = t.coverageFraction * farthest;
+    const double limit = t.coverageFraction * farthestGridCorner(t.imageSize, pp);
     for (const Point2d& p : grid)
         if (norm(p - pp) <= limit)
             g.photo.push_back(p);
@@ -181,6 +188,18 @@ ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
 }
 
 } // namespace
+
+double cornerReachFraction(const TruthSet& t)
+{
+    const Point2d pp(t.K(0, 2), t.K(1, 2));
+    double reach = 0;
+    for (const Photo& p : t.photos)
+        if (p.used)
+            for (const Point2d& c : p.corners)
+                reach = std::max(reach, norm(c - pp));
+    const double far = farthestGridCorner(t.imageSize, pp);
+    return far > 0 ? reach / far : 0.0;
+}
 
 TruthSet TruthSet::load(const std::string& folder)
 {

@@ -108,6 +108,10 @@ distortion where it lies. An estimate from lines that agrees with it, but not wi
 reads the photo correctly: the board bends, or the lens is no one-parameter model there. */
 double patternKappa(const Photo& photo, cv::Size imageSize);
 
+/** How far the used photos' corners reach from @p truth's principal point, as a fraction of the
+distance to the farthest corner pixel of the frame (the README's coverage); 0 without corners. */
+double cornerReachFraction(const TruthSet& truth);
+
 /** Writes @p truth as `file` (gt.json) in the realgt format; @p lens describes the lens in words.
 Throws std::runtime_error when the file cannot be written. */
 void writeTruth(const TruthSet& truth, const std::string& file, const std::string& lens);

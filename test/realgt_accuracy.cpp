@@ -251,6 +251,28 @@ TEST(RealLenses, NullControlReadsItsChessboards)
     EXPECT_LE(4 * beyond, (int)s.ps.size());
 }
 
+// The webcam's gt.json states a coverage (0.665 of the farthest corner) beyond where its used
+// corners reach (0.512), where its k3 = 15 is extrapolated. Scored within the corners, as the
+// README defines coverage (ld_eval_real --within-corners), its truth gives the README's own floor and
+// no-correction figures (0.28 and 0.50 px), and the null control meets the null target:
+// median within 0.3 px of the floor.
+TEST(RealLenses, NullControlWithinItsCornersMeetsTheNullTarget)
+{
+    LD_REALGT_SET(dir, "webcam960");
+    const SetRun& s = runSet(dir);
+    TruthSet within = s.truth;
+    const double reach = cornerReachFraction(within);
+    ASSERT_LT(reach, within.coverageFraction - 0.1);
+    within.coverageFraction = reach;
+    const double floor = divisionFloor(within).error.rmsPx;
+    EXPECT_NEAR(floor, 0.28, 0.03);
+    EXPECT_NEAR(wholeImageError(within, ld::DivisionModel(0, ld::imageCenter(within.imageSize))).rmsPx, 0.50, 0.03);
+    std::vector<double> errors;
+    for (size_t i = 0; i < s.images.size(); ++i)
+        errors.push_back(wholeImageError(within, ld::estimateDivisionModel(s.images[i])).rmsPx);
+    EXPECT_LE(median(errors), floor + 0.3);
+}
+
 TEST(RealLenses, PatternKappaRecoversAKnownLens)
 {
     // The evaluator's board figure on a pattern whose distortion is known: a flat 9 x 6 board in
