@@ -24,7 +24,6 @@ const std::vector<std::pair<std::string, CameraModel>> kModels = {
 //! measured against; a coefficient that still moves then is one the views do not determine.
 const TermCriteria kCalibrationCriteria(TermCriteria::COUNT + TermCriteria::EPS, 200, 1e-12);
 
-
 } // namespace
 
 std::string cameraModelName(CameraModel m)
@@ -69,6 +68,8 @@ bool findChessboard(const Mat& photo, Size pattern, std::vector<Point2d>& corner
         cvtColor(photo, grey, COLOR_BGR2GRAY);
     else if (photo.channels() == 4)
         cvtColor(photo, grey, COLOR_BGRA2GRAY);
+    else if (photo.channels() != 1) // grey and alpha, or more: no colour conversion takes them, the
+        extractChannel(photo, grey, 0); // detector takes one channel, and the first is the grey
     if (grey.depth() != CV_8U)
     {   // the detector takes 8 bits: the range of the photo stretched to it
         double lo = 0, hi = 0;

@@ -54,7 +54,8 @@ const char* kUsage =
     "              about twice that cannot be told from the truth's own uncertainty\n"
     "  --within-corners  score only the grid points within the used corners' reach from the\n"
     "              principal point, where gt.json states a wider coverage (a calibrated truth is\n"
-    "              extrapolated beyond its corners; a rendered or re-lensed one is not)\n"
+    "              extrapolated beyond its corners; a rendered or re-lensed one is not); with\n"
+    "              --truth-spread, the truths are compared within the corners too\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 

@@ -75,17 +75,6 @@ bool undistortable(const ld::DivisionModel& m, Point2d x)
     return den > 0.02 && r < m.monotonicRadius();
 }
 
-//! Distance from @p from to the farthest of the evaluation grid's corner points (the frame's corner
-//! pixels): the radius the coverage fraction is of.
-double farthestGridCorner(Size size, Point2d from)
-{
-    double farthest = 0;
-    for (Point2d c : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
-                       Point2d(size.width - 1, size.height - 1) })
-        farthest = std::max(farthest, norm(c - from));
-    return farthest;
-}
-
 //! Cached truth of the evaluation grid: the covered grid points and their truth positions.
 struct GridTruth
 {
@@ -188,6 +177,15 @@ ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
 }
 
 } // namespace
+
+double farthestGridCorner(Size size, Point2d from)
+{
+    double farthest = 0;
+    for (Point2d c : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
+                       Point2d(size.width - 1, size.height - 1) })
+        farthest = std::max(farthest, norm(c - from));
+    return farthest;
+}
 
 double cornerReachFraction(const TruthSet& t)
 {

@@ -108,6 +108,10 @@ distortion where it lies. An estimate from lines that agrees with it, but not wi
 reads the photo correctly: the board bends, or the lens is no one-parameter model there. */
 double patternKappa(const Photo& photo, cv::Size imageSize);
 
+/** Distance from @p from to the farthest corner pixel of a frame of @p size: the radius the
+coverage fraction is of. */
+double farthestGridCorner(cv::Size size, cv::Point2d from);
+
 /** How far the used photos' corners reach from @p truth's principal point, as a fraction of the
 distance to the farthest corner pixel of the frame (the README's coverage); 0 without corners. */
 double cornerReachFraction(const TruthSet& truth);

@@ -210,11 +210,7 @@ Relensing relens(const TruthSet& source, const TargetLens& lens)
     the largest disc about the new centre that holds no pixel whose source lies outside it (read
     from the maps' source positions: the figures only ever take points of the frame). */
     const Point2d spp = principalPoint(source);
-    double farthest = 0;
-    for (Point2d q : { Point2d(0, 0), Point2d(size.width - 1, 0), Point2d(0, size.height - 1),
-                       Point2d(size.width - 1, size.height - 1) })
-        farthest = std::max(farthest, norm(q - spp));
-    const double sourceCoverage = source.coverageFraction * farthest;
+    const double sourceCoverage = source.coverageFraction * farthestGridCorner(size, spp);
     double covered = rMax;
     for (size_t i = 0; i < px.size(); ++i)
         if (!(std::isfinite(src[i].x) && norm(src[i] - spp) <= sourceCoverage))

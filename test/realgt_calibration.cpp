@@ -137,6 +137,35 @@ TEST(RealgtCalibration, ARenderedCameraIsRecoveredFromItsPhotos)
     EXPECT_LT(s.jackknifePx, 0.1);
 }
 
+// Any photo a folder may hold is read, whatever its channels and depth: a grey-and-alpha PNG (two
+// channels, which no colour conversion takes) and a 16-bit one give the corners the 8-bit grey
+// photo gives; an empty photo or one with no board is "not found", never an exception.
+TEST(RealgtCalibration, TheBoardFinderTakesEveryChannelCountAndDepth)
+{
+    const RenderedCamera cam = renderCamera();
+    const Mat& grey = cam.photos[0];
+    std::vector<Point2d> ref;
+    ASSERT_TRUE(findChessboard(grey, Size(9, 6), ref));
+    Mat greyAlpha, deep, bgra;
+    merge(std::vector<Mat>{ grey, Mat(grey.size(), CV_8U, Scalar(255)) }, greyAlpha);
+    grey.convertTo(deep, CV_16U, 257);
+    cvtColor(grey, bgra, COLOR_GRAY2BGRA);
+    for (const Mat& photo : { greyAlpha, deep, bgra })
+    {
+        std::vector<Point2d> c;
+        ASSERT_TRUE(findChessboard(photo, Size(9, 6), c)) << photo.channels() << " channels";
+        ASSERT_EQ(c.size(), ref.size());
+        double worst = 0;
+        for (size_t i = 0; i < c.size(); ++i)
+            worst = std::max(worst, norm(c[i] - ref[i]));
+        EXPECT_LT(worst, 0.05) << photo.channels() << " channels, depth " << photo.depth();
+    }
+    std::vector<Point2d> none;
+    EXPECT_FALSE(findChessboard(Mat(), Size(9, 6), none));
+    EXPECT_FALSE(findChessboard(Mat(grey.size(), CV_8UC2, Scalar(128, 255)), Size(9, 6), none));
+    EXPECT_TRUE(none.empty());
+}
+
 // ld_make_realgt end to end: the rendered photos in a folder become a gt.json that TruthSet reads,
 // with the camera's truth; the photos are left as they were, and a second run refuses to replace
 // the gt.json unless told to.
@@ -163,7 +192,6 @@ TEST(RealgtCalibration, MakeRealgtWritesTheSetOfAFolder)
     EXPECT_EQ(std::system((std::string(LD_MAKE_REALGT) + " " + dir.string() + " --overwrite > /dev/null").c_str()), 0);
     fs::remove_all(dir);
 }
-
 
 // The shared sets' truths are OpenCV calibrations of their own corners: made again from those
 // corners with their own model they come back to within a thousandth of a pixel, and their

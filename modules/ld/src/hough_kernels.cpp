@@ -54,7 +54,6 @@ private:
     const std::vector<float>&sx_, &sy_, &sangle_;
 };
 
-
 /* What voteRange and locateRange share: which sorted points lie in the band of the row of angle
 beta, and where they fall along the row, in cells. Both take them from here, so that the bounded
 vote locates exactly the points and positions the full vote votes. */

@@ -4,7 +4,6 @@
 
 #include <memory>
 
-
 namespace cv {
 namespace ld {
 

@@ -1017,7 +1017,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
             out.ceres = res;
         const double shift = cv::norm(res.model.center - center) / rMax;
         const double extRMax = radiusAbout(res.model.center);
-        const bool ranOff = !std::isfinite(res.p) || shift > kMaxCentreShift || !res.model.isOneToOne(extRMax);
+        const bool ranOff = !std::isfinite(res.p) || runsOff(res.model);
         bool keep = true;
         Stage3Outcome trial = out;
         if (mayExtend && !ranOff)
@@ -1110,7 +1110,7 @@ Stage3Outcome refineStage3(std::vector<ImageLines>& images, double p0, Size size
         RefinementResult res = fitExtended(MODEL_K1K2_CENTER, base, ext, iterations);
         std::vector<DetectedLine> lines = pooled(ext);
         const double extRMax = radiusAbout(res.model.center);
-        if (std::isfinite(res.p) && !runsOff(res.model) && res.model.isOneToOne(extRMax) && !lines.empty())
+        if (std::isfinite(res.p) && !runsOff(res.model) && !lines.empty())
         {
             res.error = straightnessError(lines, res.model);
             res.iterations = iterations;
