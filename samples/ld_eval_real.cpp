@@ -50,12 +50,12 @@ const char* kUsage =
     "  --truth-spread  also how far each set's truth is determined by its own views: gt.json's\n"
     "              camera model calibrated again from its corners (OpenCV), once with every used\n"
     "              view and once without each; the leave-one-out differences (figure 1 between two\n"
-    "              truths) and their jackknife standard error, in px: an estimate's error below\n"
-    "              about twice that cannot be told from the truth's own uncertainty\n"
+    "              truths, within the corners' reach) and their jackknife standard error, in px:\n"
+    "              an estimate's error below about twice that cannot be told from the truth's\n"
+    "              own uncertainty\n"
     "  --within-corners  score only the grid points within the used corners' reach from the\n"
     "              principal point, where gt.json states a wider coverage (a calibrated truth is\n"
-    "              extrapolated beyond its corners; a rendered or re-lensed one is not); with\n"
-    "              --truth-spread, the truths are compared within the corners too\n"
+    "              extrapolated beyond its corners; a rendered or re-lensed one is not)\n"
     "\n"
     "Exit codes: 0 done, 1 a set could not be read, 2 bad command line.\n";
 
