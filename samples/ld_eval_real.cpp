@@ -231,15 +231,16 @@ int evaluateSet(const std::string& dir, const Options& o)
                 for (const String& w : report.warnings)
                     if (w.rfind("unreliable: ", 0) == 0)
                         notes += " " + w.substr(12, 20) + "...;";
-            std::printf("%-28s %5.2f %6.3f %7.3f %5d %6.2f %4.0f%% %6.2f > %6.2f %5.2f %7.3f %6.3f %6.2f %5.1f %5.2f %5.2f "
-                        "%s\n",
+            // a photo without corners in gt.json has no pattern figures: '-', not a straightness of 0
+            const std::string board = photo.corners.empty()
+                                          ? format("%6s > %6s %5s %7s", "-", "-", "-", "-")
+                                          : format("%6.2f > %6.2f %5.2f %7.3f", s.rawRms, s.correctedRms, truthStraight,
+                                                   -boardKappa / (1 + boardKappa));
+            std::printf("%-28s %5.2f %6.3f %7.3f %5d %6.2f %4.0f%% %s %6.3f %6.2f %5.1f %5.2f %5.2f %s\n",
                         photo.file.substr(0, 28).c_str(), report.p0, report.p, kappaOf(model, img.size()),
-                        report.numLines, e.rmsPx, 100 * e.validFraction, s.rawRms, s.correctedRms, truthStraight,
-                        -boardKappa / (1 + boardKappa), report.pStd,
+                        report.numLines, e.rmsPx, 100 * e.validFraction, board.c_str(), report.pStd,
                         report.cornerStd, report.evidence.lineAgreement, report.evidence.reach,
                         report.evidence.peakProminence, notes.c_str());
-            if (std::getenv("LD_EVAL_SPREAD"))
-                std::printf("    spread_p %.3f\n", report.evidence.lineSpreadP);
         }
         catch (const cv::Exception& ex)
         {

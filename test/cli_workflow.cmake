@@ -101,6 +101,15 @@ ld_cli_test(batch_empty_suffix ARGS --rc 2 --stderr "over its input" -- ${CORREC
 if(TARGET ld_eval_real)
   ld_cli_test(eval_real_bad_scale ARGS --rc 2 --stderr "^ld_eval_real: --scale must be a number in .0, 8., got 'x'"
     -- $<TARGET_FILE:ld_eval_real> ${IN} --scale x)
+  # A set whose gt.json has no corners (a truth from elsewhere): its photos are scored, and the
+  # pattern's columns say '-' rather than a straightness of 0. The truth is no distortion, so the
+  # figure without correction is exactly 0.
+  file(WRITE ${W}/evalset/gt.json [=[{"image_size": [320, 240], "model": "pinhole",
+    "K": [[300, 0, 159.5], [0, 300, 119.5], [0, 0, 1]], "dist": [0, 0, 0, 0, 0],
+    "coverage_radius_fraction": 1.0, "images": [{"file": "../in/small.png"}]}]=])
+  ld_cli_test(eval_real_without_corners ARGS --stdout "no correction 0\\.00 px"
+    --stdout "small\\.png +[-0-9. ]+ +100% +- > +- +- +- +[0-9]"
+    -- $<TARGET_FILE:ld_eval_real> ${W}/evalset)
 endif()
 
 # ---- programs that behave: --version, ld_video checks its output first, no back-end chatter -------
