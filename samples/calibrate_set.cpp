@@ -190,6 +190,7 @@ HeldOutError heldOutError(const TruthSet& views, Size pattern, CameraModel model
     for (int r = 0; r < pattern.height; ++r)
         for (int c = 0; c < pattern.width; ++c)
             board.emplace_back(c, r, 0);
+    HeldOutError e;
     double ss = 0;
     size_t n = 0;
     std::vector<double> viewMse;
@@ -199,7 +200,8 @@ HeldOutError heldOutError(const TruthSet& views, Size pattern, CameraModel model
         if (!p.used)
             continue;
         ++used;
-        const TruthSet t = calibrate(views, pattern, model, used);
+        e.leftOut.push_back(calibrate(views, pattern, model, used));
+        const TruthSet& t = e.leftOut.back();
         const Mat K(t.K), D(t.dist);
         Mat rvec, tvec;
         if (!solvePnP(board, p.corners, K, D, rvec, tvec, false, SOLVEPNP_ITERATIVE))
@@ -217,7 +219,6 @@ HeldOutError heldOutError(const TruthSet& views, Size pattern, CameraModel model
         n += projected.size();
         viewMse.push_back(view / projected.size());
     }
-    HeldOutError e;
     if (viewMse.size() < 2)
         throw std::runtime_error("the held-out error needs at least 2 views");
     e.rms = std::sqrt(ss / n);
@@ -251,7 +252,7 @@ CameraModel chooseCameraModel(const TruthSet& views, Size pattern, std::vector<H
     return order[best];
 }
 
-TruthSpread truthSpread(const TruthSet& truth)
+TruthSpread truthSpread(const TruthSet& truth, const std::vector<TruthSet>* leftOut)
 {
     TruthSpread s;
     const CameraModel model = cameraModelOf(truth);
@@ -275,7 +276,9 @@ TruthSpread truthSpread(const TruthSet& truth)
     {
         try
         {
-            const double di = truthDifference(full, calibrate(truth, pattern, model, i));
+            const double di = truthDifference(full, leftOut && leftOut->size() == usedFiles.size()
+                                                        ? (*leftOut)[i]
+                                                        : calibrate(truth, pattern, model, i));
             if (!std::isfinite(di))
                 continue;
             if (di > s.worstPx)

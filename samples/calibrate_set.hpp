@@ -52,6 +52,7 @@ struct HeldOutError
     double rms = 0;   //!< over all held-out corners, px
     double mse = 0;   //!< the mean over the views of their mean squared error, px^2
     double mseSe = 0; //!< its standard error over the views
+    std::vector<TruthSet> leftOut; //!< the calibrations without each used view, in order (truthSpread reuses them)
 };
 HeldOutError heldOutError(const TruthSet& views, cv::Size pattern, CameraModel model);
 
@@ -66,7 +67,8 @@ CameraModel chooseCameraModel(const TruthSet& views, cv::Size pattern, std::vect
 with its model (which should reproduce it: `recalibrated`, px), then once without each used view
 (leave-one-out), each against the full recalibration. The jackknife standard error of the
 correction, sqrt((n - 1) / n * sum d_i^2), is in the unit of the whole-image error: an estimate
-closer to the truth than about twice it cannot be told from the truth. */
+closer to the truth than about twice it cannot be told from the truth. @p leftOut, when given, are
+those leave-one-out calibrations already made (heldOutError's, for the truth's own model and views). */
 struct TruthSpread
 {
     std::string model;         //!< the variant recalibrated
@@ -77,7 +79,7 @@ struct TruthSpread
     std::string worstView;     //!< the view whose absence moves the truth most
     double jackknifePx = 0;    //!< the jackknife standard error
 };
-TruthSpread truthSpread(const TruthSet& truth);
+TruthSpread truthSpread(const TruthSet& truth, const std::vector<TruthSet>* leftOut = nullptr);
 
 } // namespace ld_realgt
 

@@ -169,17 +169,21 @@ int main(int argc, char** argv)
     TruthSpread spread;
     try
     {
+        std::vector<HeldOutError> e;
+        const std::vector<TruthSet>* leftOut = nullptr; // the chosen model's, made by the choice
         if (autoModel)
         {
-            std::vector<HeldOutError> e;
             model = chooseCameraModel(views, pattern, &e);
             const char* names[] = { "pinhole3", "pinhole4", "pinhole5", "rational" };
             for (size_t i = 0; i < e.size(); ++i)
                 std::printf("%-28s held-out reprojection %.4f px (mean square %.5f +- %.5f px^2)%s\n", names[i], e[i].rms,
                             e[i].mse, e[i].mseSe, names[i] == cameraModelName(model) ? ": chosen" : "");
+            for (size_t i = 0; i < e.size(); ++i)
+                if (names[i] == cameraModelName(model))
+                    leftOut = &e[i].leftOut;
         }
         truth = calibrate(views, pattern, model);
-        spread = truthSpread(truth);
+        spread = truthSpread(truth, leftOut);
     }
     catch (const std::runtime_error& e)
     {
