@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/ld.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,8 +29,9 @@ using namespace cv;
 using namespace ld_realgt;
 
 const char* kUsage =
-    "usage: ld_eval_real DIR [DIR...] [--limit N] [--joint] [--model k1|k1-center|k1k2-center|k1k2]\n"
-    "                    [--one-parameter] [--scale S] [--truth-spread] [--within-corners]\n"
+    "usage: ld_eval_real DIR [DIR...] [--limit N | --sample N [--seed S]] [--joint]\n"
+    "                    [--model k1|k1-center|k1k2-center|k1k2] [--one-parameter] [--scale S]\n"
+    "                    [--truth-spread] [--within-corners]\n"
     "\n"
     "Each DIR is a set in the shared/data/realgt format: gt.json (a calibrated OpenCV camera model\n"
     "and the photos' chessboard corners) beside the photos. For each photo that gt.json marks as\n"
@@ -42,6 +44,10 @@ const char* kUsage =
     "makes the photo's own pattern straightest (what the chessboard alone says where it lies).\n"
     "\n"
     "  --limit N   the first N used photos of each set (default: all)\n"
+    "  --sample N  N of each set's used photos drawn at random without replacement, kept in the\n"
+    "              set's order (all of them where it has no more); the same N photos for the\n"
+    "              same --seed (default 1) on every machine\n"
+    "  --seed S    the draw of --sample (a non-negative integer)\n"
     "  --joint     also one joint estimate (estimateDivisionModelJoint) over those photos\n"
     "  --model M   the model to fit (default k1, the paper's)\n"
     "  --one-parameter  with --model k1, no second term for any lens (ld_correct's --one-parameter)\n"
@@ -63,6 +69,9 @@ struct Options
 {
     std::vector<std::string> dirs;
     int limit = 0;
+    int sample = 0;           //!< --sample N: N used photos at random
+    unsigned long seed = 1;   //!< --seed: which N
+    bool seedGiven = false;
     bool joint = false;
     int model = ld::MODEL_K1;
     bool oneParameter = false;
@@ -99,6 +108,25 @@ bool parse(int argc, char** argv, Options& o)
             if (*end || n < 1)
                 throw std::invalid_argument("--limit must be a positive integer, got '" + v + "'");
             o.limit = (int)n;
+        }
+        else if (a == "--sample")
+        {
+            const std::string v = value();
+            char* end = nullptr;
+            const long n = std::strtol(v.c_str(), &end, 10);
+            if (v.empty() || *end || n < 1)
+                throw std::invalid_argument("--sample must be a positive integer, got '" + v + "'");
+            o.sample = (int)n;
+        }
+        else if (a == "--seed")
+        {
+            const std::string v = value();
+            char* end = nullptr;
+            const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
+            if (v.empty() || *end || v[0] == '-' || n > 0xffffffffULL)
+                throw std::invalid_argument("--seed must be an integer in [0, 4294967295], got '" + v + "'");
+            o.seed = (unsigned long)n;
+            o.seedGiven = true;
         }
         else if (a == "--joint")
             o.joint = true;
@@ -138,6 +166,10 @@ bool parse(int argc, char** argv, Options& o)
     }
     if (o.dirs.empty())
         throw std::invalid_argument("no set given");
+    if (o.limit && o.sample)
+        throw std::invalid_argument("--limit and --sample choose the photos two ways: give one");
+    if (o.seedGiven && !o.sample)
+        throw std::invalid_argument("--seed draws the photos of --sample: give --sample N too");
     return true;
 }
 
@@ -201,9 +233,18 @@ int evaluateSet(const std::string& dir, const Options& o)
     std::vector<bool> flagged;
     std::vector<Mat> images;
     int failures = 0, scored = 0;
+    int usedCount = 0;
+    for (const Photo& photo : truth.photos)
+        usedCount += photo.used;
+    const std::vector<bool> drawn = drawPhotos(usedCount, o.sample ? o.sample : usedCount, o.seed);
+    if (o.sample)
+        std::printf("sample: %d of the %d used photos (seed %lu)\n", std::min(o.sample, usedCount), usedCount, o.seed);
+    int usedIndex = -1;
     for (const Photo& photo : truth.photos)
     {
         if (!photo.used)
+            continue;
+        if (!drawn[++usedIndex])
             continue;
         if (o.limit && scored >= o.limit)
             break;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <limits>
@@ -177,6 +178,25 @@ ModelError errorOnGrid(const GridTruth& g, const ld::DivisionModel& model)
 }
 
 } // namespace
+
+std::vector<bool> drawPhotos(int used, int n, unsigned long seed)
+{
+    std::vector<bool> kept(used, n >= used);
+    if (n >= used)
+        return kept;
+    std::vector<int> order(used);
+    for (int i = 0; i < used; ++i)
+        order[i] = i;
+    std::mt19937 rng((std::mt19937::result_type)seed);
+    for (int i = 0; i < n; ++i)
+    {
+        // the modulo's bias, about used / 2^32, is nothing for a set of photos
+        const int j = i + (int)(rng() % (std::mt19937::result_type)(used - i));
+        std::swap(order[i], order[j]);
+        kept[order[i]] = true;
+    }
+    return kept;
+}
 
 double farthestGridCorner(Size size, Point2d from)
 {

@@ -116,6 +116,12 @@ double farthestGridCorner(cv::Size size, cv::Point2d from);
 distance to the farthest corner pixel of the frame (the README's coverage); 0 without corners. */
 double cornerReachFraction(const TruthSet& truth);
 
+/** Which of @p used photos a sample of @p n keeps (ld_eval_real --sample): @p n of them drawn
+without replacement by a partial Fisher-Yates shuffle driven by std::mt19937 seeded with @p seed
+(whose sequence the standard fixes, unlike its distributions'), so that a seed names the same
+photos with any compiler; every photo when @p n >= @p used. */
+std::vector<bool> drawPhotos(int used, int n, unsigned long seed);
+
 /** Writes @p truth as `file` (gt.json) in the realgt format; @p lens describes the lens in words.
 Throws std::runtime_error when the file cannot be written. */
 void writeTruth(const TruthSet& truth, const std::string& file, const std::string& lens);

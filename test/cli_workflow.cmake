@@ -110,6 +110,17 @@ if(TARGET ld_eval_real)
   ld_cli_test(eval_real_without_corners ARGS --stdout "no correction 0\\.00 px"
     --stdout "small\\.png +[-0-9. ]+ +100% +- > +- +- +- +[0-9]"
     -- $<TARGET_FILE:ld_eval_real> ${W}/evalset)
+  # --sample draws N used photos (all where the set has no more), named with its seed
+  ld_cli_test(eval_real_sample ARGS --stdout "sample: 1 of the 1 used photos .seed 7." --stdout "small\\.png "
+    -- $<TARGET_FILE:ld_eval_real> ${W}/evalset --sample 3 --seed 7)
+  ld_cli_test(eval_real_sample_and_limit ARGS --rc 2
+    --stderr "^ld_eval_real: --limit and --sample choose the photos two ways: give one"
+    -- $<TARGET_FILE:ld_eval_real> ${W}/evalset --sample 3 --limit 2)
+  ld_cli_test(eval_real_seed_without_sample ARGS --rc 2
+    --stderr "^ld_eval_real: --seed draws the photos of --sample: give --sample N too"
+    -- $<TARGET_FILE:ld_eval_real> ${W}/evalset --seed 3)
+  ld_cli_test(eval_real_bad_seed ARGS --rc 2 --stderr "^ld_eval_real: --seed must be an integer in .0, 4294967295., got '-1'"
+    -- $<TARGET_FILE:ld_eval_real> ${W}/evalset --sample 2 --seed -1)
 endif()
 
 # ---- programs that behave: --version, ld_video checks its output first, no back-end chatter -------

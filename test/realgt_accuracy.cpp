@@ -143,6 +143,28 @@ void expectDistortedSet(const SetRun& s, bool checkWorst, bool allBeyondFlagged)
     }
 }
 
+// ld_eval_real --sample: a seed names the same photos on every machine. The expected draws were
+// computed by an independent implementation (Python) of the Mersenne twister's init_genrand and
+// tempering, which the standard fixes for std::mt19937 (its 10000th output from the default seed
+// is 4123659995), and of the partial Fisher-Yates shuffle documented in realgt_eval.hpp.
+TEST(RealgtSample, ASeedNamesTheSamePhotosOnEveryMachine)
+{
+    auto indices = [](const std::vector<bool>& kept) {
+        std::vector<int> i;
+        for (size_t k = 0; k < kept.size(); ++k)
+            if (kept[k])
+                i.push_back((int)k);
+        return i;
+    };
+    EXPECT_EQ(indices(drawPhotos(21, 8, 1)), (std::vector<int>{ 2, 3, 7, 12, 14, 17, 18, 20 }));
+    EXPECT_EQ(indices(drawPhotos(21, 8, 5)), (std::vector<int>{ 6, 8, 10, 11, 13, 14, 15, 18 }));
+    EXPECT_EQ(indices(drawPhotos(16, 3, 1)), (std::vector<int>{ 5, 6, 15 }));
+    // a sample as large as the set, or larger, is the set
+    EXPECT_EQ(indices(drawPhotos(4, 4, 9)), (std::vector<int>{ 0, 1, 2, 3 }));
+    EXPECT_EQ(indices(drawPhotos(4, 10, 9)), (std::vector<int>{ 0, 1, 2, 3 }));
+    EXPECT_TRUE(indices(drawPhotos(0, 3, 1)).empty());
+}
+
 TEST(RealLenses, FullFrameFisheye)
 {
     LD_REALGT_SET(dir, "fisheye640");
