@@ -107,7 +107,7 @@ bool parse(int argc, char** argv, Options& o)
             const long n = std::strtol(v.c_str(), &end, 10);
             if (*end || n < 1)
                 throw std::invalid_argument("--limit must be a positive integer, got '" + v + "'");
-            o.limit = (int)n;
+            o.limit = (int)std::min<long>(n, 1 << 30); // any count past the photos is all of them
         }
         else if (a == "--sample")
         {
@@ -116,7 +116,7 @@ bool parse(int argc, char** argv, Options& o)
             const long n = std::strtol(v.c_str(), &end, 10);
             if (v.empty() || *end || n < 1)
                 throw std::invalid_argument("--sample must be a positive integer, got '" + v + "'");
-            o.sample = (int)n;
+            o.sample = (int)std::min<long>(n, 1 << 30);
         }
         else if (a == "--seed")
         {
