@@ -24,6 +24,16 @@ const std::vector<std::pair<std::string, CameraModel>> kModels = {
 //! measured against; a coefficient that still moves then is one the views do not determine.
 const TermCriteria kCalibrationCriteria(TermCriteria::COUNT + TermCriteria::EPS, 200, 1e-12);
 
+//! The board's inner corners in its own plane, row by row, one square a unit.
+std::vector<Point3d> boardPoints(Size pattern)
+{
+    std::vector<Point3d> board;
+    for (int r = 0; r < pattern.height; ++r)
+        for (int c = 0; c < pattern.width; ++c)
+            board.emplace_back(c, r, 0);
+    return board;
+}
+
 } // namespace
 
 std::string cameraModelName(CameraModel m)
@@ -92,10 +102,8 @@ TruthSet calibrate(const TruthSet& views, Size pattern, CameraModel model, int l
 {
     if (pattern.width < 2 || pattern.height < 2)
         throw std::runtime_error("the pattern needs at least 2 x 2 inner corners");
-    std::vector<Point3f> board;
-    for (int r = 0; r < pattern.height; ++r)
-        for (int c = 0; c < pattern.width; ++c)
-            board.emplace_back((float)c, (float)r, 0.f);
+    const std::vector<Point3d> boardD = boardPoints(pattern);
+    const std::vector<Point3f> board(boardD.begin(), boardD.end()); // calibrateCamera's float points
     std::vector<std::vector<Point3d>> objectD;
     std::vector<std::vector<Point2d>> imageD;
     std::vector<std::vector<Point3f>> objectF;
@@ -113,11 +121,10 @@ TruthSet calibrate(const TruthSet& views, Size pattern, CameraModel model, int l
         if ((int)p.corners.size() != pattern.area())
             throw std::runtime_error(p.file + ": " + std::to_string(p.corners.size()) + " corners for a pattern of " +
                                      std::to_string(pattern.width) + " x " + std::to_string(pattern.height));
-        std::vector<Point3d> od(board.begin(), board.end());
         std::vector<Point2f> f;
         for (const Point2d& c : p.corners)
             f.emplace_back((float)c.x, (float)c.y);
-        objectD.push_back(od);
+        objectD.push_back(boardD);
         imageD.push_back(p.corners);
         objectF.push_back(board);
         imageF.push_back(f);
@@ -186,10 +193,7 @@ HeldOutError heldOutError(const TruthSet& views, Size pattern, CameraModel model
 {
     if (model == CameraModel::Fisheye)
         throw std::runtime_error("the held-out error is for the pinhole models (OpenCV 4 has no fisheye pose solver)");
-    std::vector<Point3d> board;
-    for (int r = 0; r < pattern.height; ++r)
-        for (int c = 0; c < pattern.width; ++c)
-            board.emplace_back(c, r, 0);
+    const std::vector<Point3d> board = boardPoints(pattern);
     HeldOutError e;
     double ss = 0;
     size_t n = 0;

@@ -28,8 +28,9 @@ CameraModel cameraModelFromName(const std::string& name);
 //! The model a truth was calibrated with: its `model_variant`, or else what its coefficients say.
 CameraModel cameraModelOf(const TruthSet& truth);
 
-/** Finds the chessboard of @p pattern inner corners (cols x rows) in @p photo (8 or 16 bits, grey
-or colour): cv::findChessboardCornersSB with its sub-pixel accuracy. Returns false when no whole
+/** Finds the chessboard of @p pattern inner corners (cols x rows) in @p photo (any depth; grey,
+colour, or another channel count, whose first channel is taken): cv::findChessboardCornersSB with
+its sub-pixel accuracy. Returns false when no whole
 board is found. Corners row by row, pixel centres at integers. */
 bool findChessboard(const cv::Mat& photo, cv::Size pattern, std::vector<cv::Point2d>& corners);
 

@@ -176,11 +176,13 @@ int main(int argc, char** argv)
             model = chooseCameraModel(views, pattern, &e);
             const char* names[] = { "pinhole3", "pinhole4", "pinhole5", "rational" };
             for (size_t i = 0; i < e.size(); ++i)
+            {
+                const bool chosen = names[i] == cameraModelName(model);
                 std::printf("%-28s held-out reprojection %.4f px (mean square %.5f +- %.5f px^2)%s\n", names[i], e[i].rms,
-                            e[i].mse, e[i].mseSe, names[i] == cameraModelName(model) ? ": chosen" : "");
-            for (size_t i = 0; i < e.size(); ++i)
-                if (names[i] == cameraModelName(model))
+                            e[i].mse, e[i].mseSe, chosen ? ": chosen" : "");
+                if (chosen)
                     leftOut = &e[i].leftOut;
+            }
         }
         truth = calibrate(views, pattern, model);
         spread = truthSpread(truth, leftOut);
